@@ -16,11 +16,11 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from .diagnostics import did_you_mean, evaluation_guard
+from .backends.simulate import Inputs, Run, resolve_inputs, run
 from .errors import AlrunError, UsageError
+from .language.diagnostics import did_you_mean, evaluation_guard
 from .model import Model
-from .simulate import Inputs, Run, resolve_inputs, run
-from .table import write_atomic
+from .outputs.table import write_atomic
 
 
 def read_script(path) -> str:
@@ -57,9 +57,9 @@ def is_blank(text: str) -> bool:
 
 def loads(text: str, path: str = "<script>") -> Model:
     """Parse and evaluate Autolev ``text`` into a ``Model``."""
-    from .evaluate import Evaluator  # the parser and evaluator load only when needed:
+    from .language.syntax import parse
+    from .mechanics.evaluate import Evaluator  # the parser and evaluator load only when needed:
     from .model import build_model  # a cached model (alrun/cache.py) skips them
-    from .syntax import parse
 
     script = parse(text, path)
     evaluator = Evaluator()
@@ -88,7 +88,7 @@ def output_name(workspace, path: str) -> str:
 
 def check_overrides(model: Model, overrides: dict, option: str = "--set") -> dict:
     """Lower-case the names in ``overrides`` and refuse names the model does not have."""
-    from .workspace import SETTINGS
+    from .mechanics.workspace import SETTINGS
 
     known = set(model.inputs) | set(SETTINGS)
     known |= {(s.name if s.is_Symbol else s.func.__name__).lower()
@@ -119,7 +119,7 @@ def simulate(model: Model, tfinal: float | None = None, **overrides) -> Run:
 
 def solve(model: Model, **overrides) -> Run:
     """Solve a script's CODE ALGEBRAIC / CODE NONLINEAR equations: one row of values."""
-    from .solve import solve as solve_equations
+    from .backends.solve import solve as solve_equations
 
     return solve_equations(model, resolve_inputs(model, check_overrides(model, overrides)))
 
@@ -128,7 +128,7 @@ def run_inputs(model: Model, inputs: Inputs, numeric=None, progress=None) -> Run
     """What the script's CODE statement asks for: solve its equations, or simulate
     (``progress(fraction)`` is called as the simulation advances)."""
     if model.algebraic is not None:
-        from .solve import solve as solve_equations
+        from .backends.solve import solve as solve_equations
 
         return solve_equations(model, inputs)
     return run(model, inputs, numeric, progress=progress)
@@ -150,7 +150,7 @@ def write_table(model: Model, result: Run, outdir=".", format: str = "autolev",
 
     ``stem`` defaults to the model's name (the CODE file's, as ``project2``).
     """
-    from .formats import table_format
+    from .outputs.formats import table_format
 
     kind = table_format(format)
     filename = f"{stem or model.name}{kind.suffix}"
@@ -181,7 +181,7 @@ def save(model: Model, result: Run, outputs: Outputs = Outputs(), stem: str | No
     Path(outputs.outdir).mkdir(parents=True, exist_ok=True)
     files = [write_table(model, result, outputs.outdir, outputs.format, stem)]
     if outputs.plot:
-        from . import plot
+        from .outputs import plot
 
         drawn = plot.figures(model, result, script, changes)
         files += plot.save(drawn, outputs.outdir, stem or model.name)
@@ -189,19 +189,19 @@ def save(model: Model, result: Run, outputs: Outputs = Outputs(), stem: str | No
 
 
 def _backend(kind: str):
-    """The ``alrun.emit`` back end for ``kind``, or a clear error if there is none."""
+    """The ``alrun.outputs.emit`` back end for ``kind``, or a clear error if there is none."""
     try:
-        from .emit import backend
+        from .outputs.emit import backend
     except ModuleNotFoundError as error:
-        if error.name != f"{__package__}.emit":
+        if error.name != f"{__package__}.outputs.emit":
             raise
         raise AlrunError(f"emitting {kind!r} programs is not available: this alrun has no "
-                         "alrun.emit back end") from None
+                         "alrun.outputs.emit back end") from None
     return backend(kind)
 
 
 def emit(model: Model, kind: str = "py", overrides: dict | None = None) -> str:
-    """The program text for ``model`` in language ``kind`` (``alrun.emit``).
+    """The program text for ``model`` in language ``kind`` (``alrun.outputs.emit``).
 
     ``overrides`` (INPUT name -> value, as ``--set``) become the program's defaults.
     """
@@ -225,7 +225,7 @@ def transcript(model: Model) -> str:
     """The Autolev run log (``.all``): numbered input lines and echoed results."""
     if model.log is not None:  # a model read from the cache carries its log
         return model.log
-    from .transcript import transcript as text
+    from .outputs.transcript import transcript as text
 
     return text(model)
 

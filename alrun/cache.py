@@ -66,7 +66,7 @@ def load(text: str, path: str, use_cache: bool = True):
     if cached is not None:
         return cached
     from .api import loads
-    from .numeric import compile_model
+    from .backends.numeric import compile_model
 
     model = loads(text, path)
     numeric = compile_model(model) if model.has_dynamics else None
@@ -76,7 +76,7 @@ def load(text: str, path: str, use_cache: bool = True):
 
 
 def _read(entry: Path):
-    from .numeric import compile_model
+    from .backends.numeric import compile_model
 
     try:
         with open(entry, "rb") as handle:

@@ -61,7 +61,7 @@ def _echo_table(result, path, table_format: str) -> None:
     if table_format != "autolev":
         click.echo(path.read_text(encoding="utf-8"), nl=False)
         return
-    from .table import format_row, heading
+    from .outputs.table import format_row, heading
 
     click.echo(heading(result.names, result.units), nl=False)
     click.echo("".join(format_row(r) for r in result.rows), nl=False)
@@ -71,8 +71,8 @@ def _echo_table(result, path, table_format: str) -> None:
 def _single(model, numeric, overrides, outputs, script, quiet, show_progress, strict):
     """One run: warn about missing inputs, simulate (with a bar if long), write, echo."""
     from . import api
+    from .backends.simulate import resolve_inputs, violated_constraints
     from .progress import LazyBar
-    from .simulate import resolve_inputs, violated_constraints
 
     inputs = resolve_inputs(model, api.check_overrides(model, overrides))
     _warn_missing(inputs.missing, strict)
@@ -93,8 +93,8 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
 def _sweep(model, overrides, sweeps, jobs, outputs, script, quiet, show_progress, strict):
     """Every combination of the swept values: one summary line per trial on stdout."""
     from . import api, sweep
+    from .backends.simulate import resolve_inputs
     from .progress import LazyBar
-    from .simulate import resolve_inputs
 
     planned = sweep.trials(model, sweeps, overrides)
     inputs = resolve_inputs(model, api.check_overrides(model, planned[0].overrides))
@@ -120,8 +120,8 @@ def _transcript(model, script, outdir, show: bool) -> None:
 def _emit(model, overrides, sweeps, kind, outdir) -> None:
     """--emit: write the program, whose defaults are the overrides; no simulation."""
     from . import api
+    from .backends.simulate import resolve_inputs
     from .errors import UsageError
-    from .simulate import resolve_inputs
 
     if sweeps:
         raise UsageError("--emit writes one program; run it once per trial instead of --sweep")
@@ -217,7 +217,7 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
             _emit(model, overrides, sweeps, emit, outdir)
             return
         if plot:
-            from .plot import require_matplotlib
+            from .outputs.plot import require_matplotlib
 
             require_matplotlib()
         api.check_overrides(model, overrides)  # usage errors before any file is written

@@ -8,7 +8,20 @@ answer for each kind of error, so the README's table and the code cannot drift a
 
 from __future__ import annotations
 
-from .statements import Location
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Location:
+    """Where a node starts: ``str()`` gives ``file:line:col`` (1-based)."""
+
+    file: str
+    line: int
+    column: int
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.column}"
+
 
 #: Source lines longer than this are shown as a window around the caret.
 SHOWN_WIDTH = 100

@@ -15,7 +15,7 @@ import sympy as sp
 from sympy.physics.vector import dynamicsymbols
 
 from .errors import AlrunError
-from .workspace import SETTINGS, Workspace
+from .mechanics.workspace import SETTINGS, Workspace
 
 TIME = dynamicsymbols._t
 
@@ -82,29 +82,6 @@ class Model:
     def outputs(self) -> dict:
         """Output column name -> the SymPy expression it prints, in OUTPUT order."""
         return {c.name: c.expr for c in self.columns}
-
-    # The back ends are imported on call, so that building a Model never loads them.
-    def simulate(self, tfinal: float | None = None, **inputs):
-        """Integrate the equations of motion; see ``alrun.api.simulate``.
-
-        >>> alrun.load("examples/project2.al").simulate(tfinal=0.5, TB=-10)["q2"]  # doctest: +SKIP
-        """
-        from .api import simulate
-
-        return simulate(self, tfinal, **inputs)
-
-    def emit(self, kind: str = "py", **inputs) -> str:
-        """The program text in language ``kind``; keywords (INPUT values by name) become
-        its defaults.  See ``alrun.api.emit``."""
-        from .api import emit
-
-        return emit(self, kind, inputs)
-
-    def transcript(self) -> str:
-        """Autolev's run log (``.all``) for this script; see ``alrun.transcript``."""
-        from .api import transcript
-
-        return transcript(self)
 
 
 def degree_factor(unit: str | None) -> float:

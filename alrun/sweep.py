@@ -25,10 +25,10 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 
 from .api import Outputs, check_overrides, save
+from .backends.numeric import Numeric, compile_model
+from .backends.simulate import resolve_inputs, run
 from .errors import AlrunError
 from .model import TIME, Model
-from .numeric import Numeric, compile_model
-from .simulate import resolve_inputs, run
 
 
 @dataclass(frozen=True)
@@ -123,7 +123,7 @@ def _context():
     return multiprocessing.get_context("fork" if fork else "spawn")
 
 
-def run_trials(model: Model, planned: list, outputs: Outputs = Outputs(), script: str = "",
+def run_trials(model: Model, planned: list, outputs: Outputs | None = None, script: str = "",
                jobs: int | None = None, finished: Callable[[int], None] | None = None) -> list:
     """Run ``planned`` trials on up to ``jobs`` processes; the ``Done`` list, in order.
 
@@ -131,6 +131,7 @@ def run_trials(model: Model, planned: list, outputs: Outputs = Outputs(), script
     failing trial stops the rest and its error is raised, naming the trial.
     """
     jobs = min(jobs or default_jobs(), len(planned))
+    outputs = outputs or Outputs()
     model = dataclasses.replace(model, workspace=None)  # the workers need only the equations
     if jobs <= 1:
         worker = _Worker(model, None, outputs, script)

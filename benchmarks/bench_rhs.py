@@ -62,8 +62,8 @@ def per_call(functions: dict, args, number=20000, repeat=15) -> dict:
 
 def main():
     from alrun import api
-    from alrun.numeric import compile_model
-    from alrun.simulate import resolve_inputs
+    from alrun.backends.numeric import compile_model
+    from alrun.backends.simulate import resolve_inputs
 
     model = api.load(ROOT / "examples" / "project2.al")
     inputs = resolve_inputs(model)

@@ -14,9 +14,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-import alrun  # noqa: E402
-from alrun import sweep  # noqa: E402
-from alrun.api import Outputs  # noqa: E402
+import alrun
+from alrun import sweep
+from alrun.api import Outputs
 
 BASE = {"TFINAL": 0.5, "LA": 1, "LB": 1, "mLB": 1, "mLC": 1, "q1": 0, "q2": 0}
 

@@ -6,7 +6,7 @@
 2. n-link planar pendulums (``nlink.py``): alrun's derivation against building the same
    model with ``KanesMethod``, the equations' operation counts, the right-hand side's
    time per call, and the wall time per evaluation inside ``solve_ivp`` and inside
-   ``alrun.integrate`` (the driver's integrator); the n = 10 run's peak RSS.
+   ``alrun.backends.integrate`` (the driver's integrator); the n = 10 run's peak RSS.
 3. project2's right-hand side: alrun's generated RHS, the lambdify fallback, and a
    hand-written plain-Python RHS of ``project2.m``'s COEF/RHS lines.
 4. start-up: ``alrun --help`` and ``alrun --version`` against a bare ``python -c pass``.
@@ -128,9 +128,9 @@ def links(max_links: int, repeat: int) -> tuple[list, list]:
     from scipy.integrate import solve_ivp
 
     import alrun
-    from alrun.integrate import integrate
-    from alrun.numeric import compile_model
-    from alrun.simulate import resolve_inputs
+    from alrun.backends.integrate import integrate
+    from alrun.backends.numeric import compile_model
+    from alrun.backends.simulate import resolve_inputs
 
     alrun.loads(nlink.script(1))  # the grammar and imports load once, outside the timings
     rows = []
@@ -206,8 +206,8 @@ def project2_rhs(repeat: int) -> tuple[list, list]:
     import numpy as np
 
     import alrun
-    from alrun.numeric import _lambdified, compile_model
-    from alrun.simulate import resolve_inputs
+    from alrun.backends.numeric import _lambdified, compile_model
+    from alrun.backends.simulate import resolve_inputs
 
     model = alrun.load(PROJECT2)
     inputs = resolve_inputs(model)
@@ -226,7 +226,7 @@ def project2_rhs(repeat: int) -> tuple[list, list]:
         seconds = per_call(function, 0.0, state, calls=5000, repeat=repeat)
         rows.append((label, seconds * 1e6, seconds / base))
     try:
-        from alrun.emit import python as emit  # noqa: F401  (issue 7's --emit py)
+        from alrun.outputs.emit import python as emit  # noqa: F401  (issue 7's --emit py)
 
         notes = ["`--emit py`'s RHS is benchmarked by benchmarks/bench_rhs.py"]
     except ImportError:
@@ -312,7 +312,7 @@ def main(argv=None) -> int:
     section("2. n-link pendulum (relative angles)",
             table(["n", "alrun derive s", "KanesMethod s", "ratio", "codegen s", "alrun ops",
                    "KanesMethod ops", "RHS us/call", "solve_ivp us/eval",
-                   "alrun.integrate us/eval"], rows,
+                   "alrun.backends.integrate us/eval"], rows,
                   ["{}", "{:.2f}", "{:.2f}", "{:.2f}", "{:.2f}", "{}", "{}", "{:.1f}", "{:.1f}",
                    "{:.1f}"]),
             notes)

@@ -1,9 +1,11 @@
 """Test helpers: read Autolev expressions (transcript lines, MATLAB lines) into SymPy."""
 
+from pathlib import Path
+
 import sympy as sp
 
-from alrun.evaluate import Evaluator
-from alrun.syntax import parse_expression
+from alrun.language.syntax import parse_expression
+from alrun.mechanics.evaluate import Evaluator
 
 
 class PrintedNumbers(Evaluator):
@@ -32,7 +34,7 @@ def symbolically_equal(a, b) -> bool:
 def transcript_results(path):
     """{number: (name, expression text)} for every ``-> (n) name = expr`` line."""
     results = {}
-    for line in open(path, encoding="utf-8"):
+    for line in Path(path).read_text(encoding="utf-8").splitlines():
         if line.startswith("-> ("):
             number, rest = line[4:].split(")", 1)
             name, expr = rest.split("=", 1)

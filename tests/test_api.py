@@ -11,14 +11,14 @@ from conftest import GOLDEN
 import alrun
 from alrun.cli import main
 from alrun.errors import AlrunError, UsageError
-from alrun.table import read_table
+from alrun.outputs.table import read_table
 
 TABLE7 = {"LA": 1, "LB": 1, "mLB": 1, "mLC": 1, "q1": 0, "q2": 0}
 
 
 def test_simulate_half_second_equals_golden(project2):
     names, units, rows = read_table(GOLDEN / "project2_tfinal0.5.1")
-    result = project2.simulate(tfinal=0.5)
+    result = alrun.simulate(project2, tfinal=0.5)
     assert result.names == names
     assert [u or "UNITS" for u in result.units] == units
     np.testing.assert_allclose(result.rows, rows, rtol=1e-5, atol=1e-6)
@@ -27,31 +27,31 @@ def test_simulate_half_second_equals_golden(project2):
 
 
 def test_columns_by_key_attribute_and_any_case(project2):
-    result = project2.simulate(tfinal=0.2)
+    result = alrun.simulate(project2, tfinal=0.2)
     assert isinstance(result.q2, np.ndarray)
     assert np.array_equal(result.q2, result["Q2"])
     assert np.array_equal(result.R_OE_x, result.rows[:, 5])
     with pytest.raises(KeyError, match="no output column named 'v'; the columns are t, q1"):
         result["v"]
     with pytest.raises(AttributeError, match="no output column named 'nothing'"):
-        result.nothing
+        _ = result.nothing
 
 
 def test_keyword_inputs_are_the_table7_trial(project2):
     _, _, rows = read_table(GOLDEN / "project2_TB-20_TC-10.1")
-    result = project2.simulate(tfinal=0.5, TB=-20, TC=-10, **TABLE7)
+    result = alrun.simulate(project2, tfinal=0.5, TB=-20, TC=-10, **TABLE7)
     np.testing.assert_allclose(result.rows, rows, rtol=1e-5, atol=1e-6)
 
 
 def test_unknown_keyword_is_refused(project2):
     with pytest.raises(UsageError, match="the script has no input named TBX"):
-        project2.simulate(tfinal=0.1, TBX=1)
+        alrun.simulate(project2, tfinal=0.1, TBX=1)
 
 
 def test_package_level_functions(project2):
-    assert alrun.simulate is alrun.api.simulate
+    assert alrun.simulate is alrun.api.simulate and alrun.emit is alrun.api.emit
     result = alrun.simulate(project2, tfinal=0.1, TB=-10)
-    assert np.array_equal(result.rows, project2.simulate(tfinal=0.1, TB=-10).rows)
+    assert np.array_equal(result.rows, alrun.simulate(project2, tfinal=0.1, TB=-10).rows)
 
 
 def test_equations_are_sympy_and_consistent(project2):
@@ -72,7 +72,7 @@ def test_inputs_outputs_and_results(project2):
 
 def test_to_pandas(project2):
     pytest.importorskip("pandas")
-    frame = project2.simulate(tfinal=0.2).to_pandas()
+    frame = alrun.simulate(project2, tfinal=0.2).to_pandas()
     assert list(frame.columns) == ["t", "q1", "q2", "u1", "u2", "R_OE_x", "R_OE_y"]
     assert frame["q2"].iloc[-1] == pytest.approx(22.477935913492157, rel=1e-9)
 
@@ -80,13 +80,13 @@ def test_to_pandas(project2):
 def test_to_pandas_without_pandas_says_how(project2, monkeypatch):
     monkeypatch.setitem(sys.modules, "pandas", None)
     with pytest.raises(AlrunError, match="to_pandas\\(\\) needs pandas: pip install pandas"):
-        project2.simulate(tfinal=0.1).to_pandas()
+        alrun.simulate(project2, tfinal=0.1).to_pandas()
 
 
 def test_emit_without_the_back_end_is_a_clear_error(project2, monkeypatch):
-    monkeypatch.setitem(sys.modules, "alrun.emit", None)
+    monkeypatch.setitem(sys.modules, "alrun.outputs.emit", None)
     with pytest.raises(AlrunError, match="emitting 'py' programs is not available"):
-        project2.emit("py")
+        alrun.emit(project2, "py")
 
 
 def test_version():

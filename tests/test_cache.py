@@ -6,9 +6,9 @@ from click.testing import CliRunner
 from conftest import GOLDEN, PROJECT2
 
 from alrun import cache
+from alrun.backends.simulate import resolve_inputs, run
 from alrun.cli import main
-from alrun.simulate import resolve_inputs, run
-from alrun.table import read_table
+from alrun.outputs.table import read_table
 
 
 @pytest.fixture

@@ -14,14 +14,14 @@ from click.testing import CliRunner
 from conftest import GOLDEN, PROJECT2, ROOT
 from test_golden import TABLE7, assert_table_matches
 
-import alrun.emit.python
+import alrun.outputs.emit.python
 from alrun import api
+from alrun.backends.lower import lean
+from alrun.backends.numeric import compile_model
+from alrun.backends.simulate import resolve_inputs
 from alrun.cli import main
-from alrun.emit.codegen import lean
 from alrun.errors import UsageError
-from alrun.numeric import compile_model
-from alrun.simulate import resolve_inputs
-from alrun.table import format_row, read_table
+from alrun.outputs.table import format_row, read_table
 
 #: A script template: {L} and {m} are the names of the length and the mass.
 PENDULUM = """\
@@ -117,7 +117,7 @@ def test_half_second_matches_golden_in_alruns_format(program, tmp_path):
     assert_table_matches(read_table(table), "project2_tfinal0.5.1", rtol=1e-5, atol=1e-6)
     lines = table.read_text().splitlines(keepends=True)
     assert lines[:5] == (GOLDEN / "project2_tfinal0.5.1").read_text().splitlines(True)[:5]
-    for line in lines[5:]:  # every row is exactly what alrun.table writes for its numbers
+    for line in lines[5:]:  # every row is exactly what alrun.outputs.table writes for its numbers
         assert format_row([float(x) for x in line.split()]) == line
     assert table.stat().st_mode & 0o644 == 0o644  # readable like any file
     assert [p.name for p in table.parent.iterdir()] == ["project2.1"]  # no temporary left
@@ -231,7 +231,7 @@ def test_defaults_are_alruns_inputs(emitted, project2):
 
 def test_large_systems_solve_with_numpy(project2, tmp_path, monkeypatch):
     """Above CLOSED_FORM speeds the solve is numpy.linalg.solve; the same numbers."""
-    monkeypatch.setattr(alrun.emit.python, "CLOSED_FORM", 1)
+    monkeypatch.setattr(alrun.backends.lower, "CLOSED_FORM", 1)
     text = api.emit(project2, "py")
     assert "np.linalg.solve(coef, rhs)" in text and "det =" not in text
     (tmp_path / "big.py").write_text(text)
@@ -288,7 +288,7 @@ def test_script_names_that_python_would_misread_are_renamed_in_code_only(tmp_pat
     ("return ", "[" + ", ".join(f"-value{i}**2/3" for i in range(20)) + "]"),
 ])
 def test_long_statements_wrap_at_79_columns_to_the_same_code(head, code):
-    lines = alrun.emit.python._code(head, code)
+    lines = alrun.outputs.emit.python._code(head, code)
     assert len(lines) > 3
     assert all(len("    " + line) <= 79 for line in lines)
     statement = head + code
@@ -317,10 +317,10 @@ def test_lean_cancels_kanes_pythagorean_sums_and_leaves_big_products_alone():
 
 
 def test_model_emit_takes_inputs_by_name_like_simulate(project2):
-    text = project2.emit("py", tb=-10, TFINAL=2)
+    text = alrun.emit(project2, "py", {"tb": -10, "TFINAL": 2})
     assert '    "TB": -10.0,  # N*m\n' in text and '    "TFINAL": 2.0,  # sec\n' in text
     with pytest.raises(UsageError, match="--set nosuch: the script has no input named nosuch"):
-        project2.emit("py", nosuch=1)
+        alrun.emit(project2, "py", {"nosuch": 1})
 
 
 def test_cli_refuses_emit_with_sweep(tmp_path):

@@ -15,9 +15,10 @@ from click.testing import CliRunner
 
 from alrun import api
 from alrun.cli import main
-from alrun.diagnostics import AUTOLEV_NAMES, is_unsupported
 from alrun.errors import UsageError
-from alrun.syntax import _parser, _token_word
+from alrun.language.diagnostics import is_unsupported
+from alrun.language.syntax import _parser, _token_word
+from alrun.vocabulary import AUTOLEV_NAMES
 
 #: A particle pushed by k*u^3: u' = k u^3 with u(0) = 1 blows up at t = 1/(2k).
 BLOWUP = """\
@@ -270,7 +271,7 @@ def test_failed_run_leaves_earlier_results_intact(tmp_path):
 
 
 def test_interrupted_write_keeps_the_old_file(tmp_path, monkeypatch):
-    from alrun import table
+    from alrun.outputs import table
 
     target = tmp_path / "x.1"
     target.write_text("old\n")
@@ -416,7 +417,7 @@ def test_readme_exit_code_table_matches_the_code():
     ("x = (1)\ny = 2\n", 8, []),
 ])
 def test_open_brackets_follow_the_grammar(text, start, opened):
-    from alrun.diagnostics import open_brackets
+    from alrun.language.diagnostics import open_brackets
 
     scan = open_brackets(text, len(text) - 1)
     assert scan.start == start

@@ -5,8 +5,8 @@ import sympy as sp
 from sympy.physics.vector import dynamicsymbols
 
 from alrun.errors import AlrunError
-from alrun.evaluate import Evaluator
-from alrun.syntax import parse
+from alrun.language.syntax import parse
+from alrun.mechanics.evaluate import Evaluator
 
 t = dynamicsymbols._t
 

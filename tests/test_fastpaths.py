@@ -10,10 +10,12 @@ import sympy as sp
 from conftest import ROOT
 from sympy.physics.vector import ReferenceFrame, dynamicsymbols
 
-from alrun import frames
-from alrun.codegen import HEADER, _solution, generate
-from alrun.numeric import _lambdified, compile_model, from_source
-from alrun.simulate import resolve_inputs
+from alrun.backends import lower
+from alrun.backends.lower import Solve
+from alrun.backends.module import HEADER, _solution, generate
+from alrun.backends.numeric import _lambdified, compile_model, from_source
+from alrun.backends.simulate import resolve_inputs
+from alrun.mechanics import frames
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 import nlink
@@ -118,7 +120,7 @@ def test_symengine_rhs_equals_lambdify_for_nlink():
 def test_symengine_rhs_reports_a_singular_mass_matrix():
     pytest.importorskip("symengine")
     import alrun
-    from alrun import compiled
+    from alrun.backends import compiled
     from alrun.errors import AlrunError
 
     model = alrun.loads(nlink.script(5))
@@ -130,23 +132,33 @@ def test_symengine_rhs_reports_a_singular_mass_matrix():
         rhs(0.5, inputs.state)
 
 
-def solver(n):
-    """The generated lines for ``COEF * u' = RHS`` with COEF, RHS given as plain arguments."""
-    coef = [f"m[{i}][{j}]" for i in range(n) for j in range(n)]
-    values = coef + [f"r[{i}]" for i in range(n)]
-    body = "\n".join(_solution(values, 0, n))
-    header = HEADER.format(imports="", name="test")
-    source = f"{header}\ndef solve(t, m, r):\n{body}\n"
-    namespace = {}
+def solver(n, closed: bool):
+    """``solve(t, m, r)``: the printed solve of ``m * s = r``, in closed form (as lowered
+    for small systems) or as the module's dense solve (unrolled elimination up to 4)."""
     import types
 
+    import sympy as sp
+    from sympy.printing.pycode import PythonCodePrinter
+
+    matrix = sp.Matrix(n, n, lambda i, j: sp.Symbol(f"m{i}_{j}"))
+    solve = Solve(matrix, [sp.Symbol(f"r{i}") for i in range(n)],
+                  [sp.Symbol(f"v{i}") for i in range(n)])
+    solve = lower._solve(solve) if closed else solve
+    body = "\n".join(_solution(PythonCodePrinter({"strict": True}), [], solve))
+    unpack = f"        {', '.join(map(str, matrix))}, = [x for row in m for x in row]\n"
+    unpack += f"        {', '.join(map(str, solve.rhs))}, = r\n"
+    source = f"{HEADER.format(imports='', name='test')}\ndef solve(t, m, r):\n{unpack}{body}\n"
+    namespace = {}
     types.FunctionType(compile(source, "<test>", "exec"), namespace)()
     return namespace["solve"]
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 4])
-def test_unrolled_solve_matches_numpy(n):
-    solve = solver(n)
+SOLVES = [(n, True) for n in (1, 2, 3)] + [(n, False) for n in (1, 2, 3, 4, 5)]
+
+
+@pytest.mark.parametrize(("n", "closed"), SOLVES)
+def test_printed_solves_match_numpy(n, closed):
+    solve = solver(n, closed)
     for _ in range(5):
         m = RANDOM.uniform(-1, 1, (n, n)) + n * np.eye(n)
         r = RANDOM.uniform(-1, 1, n)
@@ -154,18 +166,19 @@ def test_unrolled_solve_matches_numpy(n):
                                    rtol=1e-12)
 
 
-def test_unrolled_solve_pivots_through_numpy_on_a_zero_pivot():
-    solve = solver(3)
+def test_unrolled_solve_pivots_through_lapack_on_a_zero_pivot():
+    solve = solver(3, closed=False)
     m = [[0.0, 1.0, 2.0], [1.0, 0.0, 3.0], [4.0, 5.0, 6.0]]
     np.testing.assert_allclose(solve(0.0, m, [1.0, 2.0, 3.0]),
                                np.linalg.solve(np.array(m), [1.0, 2.0, 3.0]), rtol=1e-12)
 
 
-def test_unrolled_solve_reports_a_singular_matrix():
+@pytest.mark.parametrize("closed", [True, False])
+def test_printed_solves_report_a_singular_matrix(closed):
     from alrun.errors import AlrunError
 
-    with pytest.raises(AlrunError, match="singular"):
-        solver(2)(0.0, [[0.0, 0.0], [0.0, 0.0]], [1.0, 1.0])
+    with pytest.raises(AlrunError, match="singular at t = 0.25"):
+        solver(2, closed)(0.25, [[0.0, 0.0], [0.0, 0.0]], [1.0, 1.0])
 
 
 @pytest.mark.parametrize("n", [2, 3])
@@ -191,7 +204,7 @@ def test_nlink_script_matches_kanes_method(n):
 
 
 def test_nlink_script_simulates(tmp_path):
-    from alrun import api  # (alrun.simulate is shadowed by the alrun.simulate module)
+    from alrun import api
 
     run = api.simulate(api.loads(nlink.script(1)), tfinal=0.2)
     assert run.names == ["t", "q1"]
@@ -211,7 +224,7 @@ def test_help_imports_neither_sympy_nor_scipy():
 
 
 def test_unprintable_models_fall_back_to_lambdify(project2, monkeypatch):
-    from alrun import codegen
+    from alrun.backends import module as codegen
 
     def refuse(model):
         raise codegen.Unprintable("no plain-Python spelling")

@@ -8,10 +8,11 @@ import pytest
 from click.testing import CliRunner
 from conftest import GOLDEN, PROJECT2
 
-from alrun import api, formats
+from alrun import api
 from alrun.cli import main
 from alrun.errors import UsageError
-from alrun.table import read_table
+from alrun.outputs import formats
+from alrun.outputs.table import read_table
 
 NAMES = ["t", "q1", "q2", "u1", "u2", "R_OE_x", "R_OE_y"]
 
@@ -25,7 +26,7 @@ def run_cli(tmp_path, *args):
 
 @pytest.fixture(scope="module")
 def half_second(project2):
-    return project2.simulate(tfinal=0.5)
+    return api.simulate(project2, tfinal=0.5)
 
 
 def test_csv_round_trip_is_exact(tmp_path, half_second):

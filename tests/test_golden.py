@@ -8,7 +8,7 @@ from conftest import GOLDEN, PROJECT2
 from helpers import read_expression, symbolically_equal, transcript_results
 
 from alrun.cli import main
-from alrun.table import read_table
+from alrun.outputs.table import read_table
 
 TABLE7 = ["--set", "LA=1", "--set", "LB=1", "--set", "mLB=1", "--set", "mLC=1",
           "--set", "q1=0", "--set", "q2=0"]

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from alrun.integrate import StepTooSmall, integrate
-from alrun.numeric import compile_model
-from alrun.simulate import resolve_inputs
+from alrun.backends.integrate import StepTooSmall, integrate
+from alrun.backends.numeric import compile_model
+from alrun.backends.simulate import resolve_inputs
 
 
 def scipy_end(fun, t0, y0, t1, rtol, atol, max_step):

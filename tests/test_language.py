@@ -8,8 +8,8 @@ from sympy.physics.vector import Dyadic, Vector, dynamicsymbols
 
 from alrun import api
 from alrun.errors import AlrunError
-from alrun.evaluate import Evaluator
-from alrun.syntax import parse
+from alrun.language.syntax import parse
+from alrun.mechanics.evaluate import Evaluator
 
 t = dynamicsymbols._t
 X, Y, Z = dynamicsymbols("X Y Z")

@@ -8,9 +8,10 @@ import pytest
 from click.testing import CliRunner
 from conftest import PROJECT2
 
-from alrun import api, plot
+from alrun import api
 from alrun.cli import main
-from alrun.table import read_table
+from alrun.outputs import plot
+from alrun.outputs.table import read_table
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 GROUPS = ["coordinates", "speeds", "outputs", "R_OE_path"]
@@ -23,7 +24,7 @@ def matplotlib():
 
 @pytest.fixture(scope="module")
 def run_and_figures(project2, matplotlib):
-    result = project2.simulate(tfinal=0.5, TB=-10)
+    result = api.simulate(project2, tfinal=0.5, TB=-10)
     return result, plot.figures(project2, result, "project2.al", {"TB": -10, "TC": "-20"})
 
 

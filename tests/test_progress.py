@@ -7,9 +7,9 @@ import numpy as np
 from click.testing import CliRunner
 from conftest import PROJECT2
 
+from alrun.backends.simulate import resolve_inputs, run
 from alrun.cli import main
 from alrun.progress import LazyBar
-from alrun.simulate import resolve_inputs, run
 
 
 class Terminal(io.StringIO):

@@ -170,7 +170,7 @@ def test_non_minimal_pendulum_without_inputs_is_an_error_not_nans():
 
 
 def test_a_start_off_the_configuration_constraint_is_reported():
-    from alrun.simulate import resolve_inputs, violated_constraints
+    from alrun.backends.simulate import resolve_inputs, violated_constraints
 
     model = api.load(CORPUS / "pydy_non_min_pendulum.al")
     on = resolve_inputs(model, {"l": 1, "m": 1, "g": 9.81, "q1": 0.6, "q2": 0.8})
@@ -183,7 +183,7 @@ def test_a_start_off_the_configuration_constraint_is_reported():
 def test_a_constraint_with_an_undefined_rate_is_not_checked():
     """Found by the fuzz hunt: it used to crash inside the start-of-run check."""
     from alrun import api
-    from alrun.simulate import resolve_inputs, violated_constraints
+    from alrun.backends.simulate import resolve_inputs, violated_constraints
 
     text = "VARIABLES Z'\n" + (CORPUS / "pydy_non_min_pendulum.al").read_text().replace(
         "CONFIG[1]=F_C", "CONFIG[1]=F_C + Z'")

@@ -9,7 +9,7 @@ from helpers import read_expression, symbolically_equal
 from sympy.physics.vector import Vector
 
 from alrun import api
-from alrun.functions import kind_of
+from alrun.mechanics.functions import kind_of
 
 SCRIPT = ROOT / "tests" / "corpus" / "double_pendulum_with_responses.al"
 

@@ -11,7 +11,7 @@ from alrun import sweep
 from alrun.api import Outputs
 from alrun.cli import main
 from alrun.errors import AlrunError, UsageError
-from alrun.table import read_table
+from alrun.outputs.table import read_table
 
 TABLE7 = ["--tfinal", "0.5", "--set", "LA=1", "--set", "LB=1", "--set", "mLB=1",
           "--set", "mLC=1", "--set", "q1=0", "--set", "q2=0"]

@@ -5,9 +5,9 @@ from fractions import Fraction
 import pytest
 from conftest import PROJECT2
 
-from alrun import statements as st
 from alrun.errors import AlrunError, format_error
-from alrun.syntax import parse, parse_expression
+from alrun.language import statements as st
+from alrun.language.syntax import parse, parse_expression
 
 
 def one(text):

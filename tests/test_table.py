@@ -5,7 +5,7 @@ from click.testing import CliRunner
 from conftest import PROJECT2
 
 from alrun.cli import main
-from alrun.table import format_row, format_table, heading, read_table, write_atomic
+from alrun.outputs.table import format_row, format_table, heading, read_table, write_atomic
 
 
 def test_heading_cells_are_centred_in_fifteen_columns():

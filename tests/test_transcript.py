@@ -14,8 +14,8 @@ from sympy.physics.vector import Dyadic, ReferenceFrame, Vector, dynamicsymbols
 
 from alrun import api
 from alrun.cli import main
-from alrun.tidy import Ordering, Tidy
-from alrun.transcript import AutolevPrinter, number, transcript
+from alrun.outputs.tidy import Ordering, Tidy
+from alrun.outputs.transcript import AutolevPrinter, number, transcript
 
 CORPUS = ROOT / "tests" / "corpus"
 ROUND_TRIP = ["double_pendulum_with_responses", "pydy_double_pendulum", "pydy_chaos_pendulum",
@@ -280,7 +280,7 @@ def test_kane_coefficients_are_gathered_and_factored():
 
 # ----------------------------------------------------------------------- CLI
 def test_model_and_api_give_the_text(project2, project2_all):
-    assert project2.transcript() == project2_all == api.transcript(project2)
+    assert api.transcript(project2) == project2_all
 
 
 def test_every_run_writes_the_transcript(tmp_path, project2_all):
@@ -315,7 +315,7 @@ def test_script_without_dynamics_still_gets_its_transcript(tmp_path):
 
 def test_large_entries_are_printed_as_derived_not_tidied():
     """An n-link ZERO is too large to tidy in reasonable time; it prints as it is."""
-    from alrun.tidy import TIDY_LIMIT, Ordering, Tidy
+    from alrun.outputs.tidy import TIDY_LIMIT, Ordering, Tidy
 
     x = sp.Symbol("x")
     big = sum(sp.sin(x * k) ** 2 + sp.cos(x * k) ** 2 for k in range(1, TIDY_LIMIT))

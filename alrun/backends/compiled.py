@@ -1,6 +1,6 @@
 """An optional compiled back end: SymEngine's LLVM ``Lambdify``, when it is installed.
 
-For systems with more speeds than ``codegen.SMALL_SOLVE`` the plain-Python module spends
+For systems with more speeds than ``module.SMALL_SOLVE`` the plain-Python module spends
 most of its time on arithmetic, and NumPy's ``solve`` costs several microseconds more.
 With SymEngine (``pip install symengine``; never required) the equations are compiled
 to machine code, and ``COEF * u' = RHS`` is solved by LAPACK directly: ~10 us per call
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import AlrunError
+from ..errors import AlrunError
 
 
 def available() -> bool:
@@ -27,9 +27,9 @@ def make_bind(model):
     import symengine as se
     import sympy as sp
 
-    from .codegen import plain_symbols
+    from .lower import positional
 
-    mapping, t, y, p = plain_symbols(model)
+    mapping, t, y, p = positional(model)
     n, nq = len(model.speeds), len(model.kindiffs)
 
     def plain(exprs):

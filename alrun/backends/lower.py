@@ -1,49 +1,64 @@
-"""What every source back end needs: safe names and lean expressions.
+"""Model -> the lowered equations that every code printer writes: one step for all.
 
-A back end turns a ``Model``'s SymPy expressions into statements of another language.
-``Names`` gives each state and parameter a plain symbol spelled as in the script (made
-unique and kept clear of the target's reserved words); ``lean`` shortens the
-expressions Kane's method produces (their ``sin**2 + cos**2`` sums) before
-``sympy.cse`` names their common parts with ``Names.temporaries``.
+The fast internal module (``module.py``) and the programs of ``--emit`` (``outputs/emit/``)
+print the same ``Lowered`` system, so a fix to names, folding, common subexpressions
+or the solve is made once, here:
+
+1. ``Names``: each state and parameter gets a plain symbol spelled as in the script (a
+   checked identifier, clear of the printer's reserved words and generated names);
+2. ``lean``: Kane's ``sin**2 + cos**2`` sums folded (``algebra.fold``) where that is cheap;
+3. the mass matrix's distinct entries named ``coef_i_j`` (it is symmetric: each once),
+   the forcing's ``rhs_i``;
+4. ``sympy.cse`` over the kinematical rates and those entries together;
+5. the solve of ``COEF * u' = RHS``: in closed form (adjugate over determinant) for up
+   to ``CLOSED_FORM`` speeds, otherwise a dense solve each printer writes its own way.
+
+The outputs are lowered the same way, as a block of their own.  Printers only choose
+spellings: a lowered expression is never read back as code.
 """
 
 from __future__ import annotations
 
 import itertools
+import keyword
 import math
 import re
+from dataclasses import dataclass
 
 import sympy as sp
 
+from ..algebra import fold
 from ..errors import AlrunError
-from ..frames import fold
 from ..model import TIME, Model
 
 #: The most terms ``lean`` lets an expansion produce.
 LEAN_LIMIT = 200
+#: Systems up to this many speeds are solved in closed form.
+CLOSED_FORM = 3
+#: The shapes of the names lowering generates; script names never take these shapes.
+GENERATED = r"x\d+|coef_\d+_\d+|rhs_\d+|det"
 
 
 class Names:
     """Unique target-language names: the script's spellings first, then generated ones.
 
-    ``reserved`` holds words the target language or the program itself uses; a script
-    name that collides with one (or with a name already given) gets ``_`` appended.
+    ``reserved`` holds words the target language or the program itself uses;
+    ``reserved_pattern`` matches the printer's own generated names.  A script name that
+    collides with either (or with a name already given) gets ``_`` appended; one that is
+    not an identifier (``Q2'``) is spelled with letters first (``Q2p``).
     """
 
     def __init__(self, model: Model, reserved: set, reserved_pattern: str = r"(?!)"):
-        self.reserved = reserved
-        self.pattern = re.compile(reserved_pattern)
+        self.reserved = reserved | set(keyword.kwlist)
+        self.pattern = re.compile(f"{GENERATED}|{reserved_pattern}")
         self.taken: set = set()
         self.symbols = {TIME: sp.Symbol("t")}
         for thing in model.states + model.parameters:
-            self.symbols[thing] = sp.Symbol(self.take(self.script(thing), generated=False))
+            self.symbols[thing] = sp.Symbol(self.take(identifier(self.script(thing)),
+                                                      generated=False))
 
     def take(self, preferred: str, generated: bool = True) -> str:
-        """``preferred``, or it with ``_`` appended until it is free.
-
-        Script names (``generated=False``) also keep clear of ``reserved_pattern``,
-        the shape of the program's own generated names.
-        """
+        """``preferred``, or it with ``_`` appended until it is free."""
         name = preferred
         while name in self.taken or name in self.reserved or (
                 not generated and self.pattern.fullmatch(name)):
@@ -69,25 +84,130 @@ class Names:
                              "hold a time derivative")
         return expr.xreplace(self.symbols)
 
-    @staticmethod
-    def temporaries(prefix: str):
-        """Symbols ``prefix0``, ``prefix1``, ... for one function's temporaries.
 
-        Each function numbers its own from 0; ``reserved_pattern`` must match these
-        names so that no script name is spelled like one.
-        """
-        return (sp.Symbol(f"{prefix}{i}") for i in itertools.count())
+def identifier(name: str) -> str:
+    """``name`` as an ASCII identifier: primes become ``p``, anything else ``_``."""
+    spelled = re.sub(r"\W", "_", name.replace("'", "p"), flags=re.ASCII)
+    return spelled if spelled.isidentifier() else f"_{spelled}"
+
+
+@dataclass
+class Block:
+    """Straight-line code: the ``steps`` (symbol, expression) in order, then ``values``."""
+
+    steps: list
+    values: list
+
+
+@dataclass
+class Solve:
+    """``matrix * unknowns = rhs``: entries are numbers or the block's ``coef`` symbols.
+
+    In closed form, ``steps`` compute the determinant (``det``: a symbol or a number)
+    and ``values`` the unknowns; for a dense solve both are None.
+    """
+
+    matrix: sp.Matrix
+    rhs: list
+    unknowns: list
+    det: sp.Expr | None = None
+    steps: list | None = None
+    values: list | None = None
+
+
+@dataclass
+class Lowered:
+    """What a printer writes: ``derivatives`` (its values are the kinematical rates; its
+    steps end with the COEF and RHS entries), the ``solve`` for the speeds' rates (None
+    without dynamics) and the ``outputs`` columns."""
+
+    names: Names
+    derivatives: Block
+    solve: Solve | None
+    outputs: Block
+
+
+def lower(model: Model, names: Names, order: str = "canonical") -> Lowered:
+    """The model's equations and outputs, lowered for printing with ``names``.
+
+    ``order`` is ``sympy.cse``'s: "canonical" gives text that does not depend on hashing
+    (emitted programs), "none" is faster for large systems (the internal module).
+    """
+    kinematic = [lean(names.plain(e)) for e in model.kindiffs]
+    entries, solve = {}, None
+    if model.speeds:
+        matrix, entries = _named_matrix(model, names)
+        forcing = {sp.Symbol(names.take(f"rhs_{i + 1}")): lean(names.plain(e))
+                   for i, e in enumerate(model.forcing)}
+        entries.update(forcing)
+        unknowns = [sp.Symbol(names.take(f"{names.of(u)}p")) for u in model.speeds]
+        solve = _solve(Solve(matrix, list(forcing), unknowns))
+    steps, left = _cse([*kinematic, *entries.values()], order)
+    k = len(kinematic)
+    derivatives = Block([*steps, *zip(entries, left[k:])], left[:k])
+    outputs = Block(*_cse([lean(names.plain(c.expr)) for c in model.columns], order))
+    return Lowered(names, derivatives, solve, outputs)
 
 
 def lean(expr: sp.Expr) -> sp.Expr:
-    """``expr`` or an equal form with fewer operations (``frames.fold``: Kane's method
-    leaves sums like ``LA*sin(q1)**2 + LA*cos(q1)**2``, which folding cancels in
-    milliseconds where ``trigsimp`` costs seconds).  An expression whose expansion
-    would exceed ``LEAN_LIMIT`` terms (a product of many sums) is left to ``cse`` alone.
-    """
+    """``expr`` or an equal form with fewer operations (``algebra.fold``).  An expression
+    whose expansion would exceed ``LEAN_LIMIT`` terms (a product of many sums) is left
+    to ``cse`` alone."""
     if _expanded_terms(expr) > LEAN_LIMIT:
         return expr
     return fold(expr)
+
+
+def positional(model: Model) -> tuple[dict, sp.Symbol, list, list]:
+    """Functions of time -> plain symbols ``t``, ``y0...`` (states), ``p0...`` (parameters),
+    for the consumers that pass arrays (SymEngine, ``lambdify``, the algebraic solve)."""
+    t = sp.Symbol("t")
+    y = [sp.Symbol(f"y{i}") for i in range(len(model.states))]
+    p = [sp.Symbol(f"p{i}") for i in range(len(model.parameters))]
+    mapping = {**dict(zip(model.states, y)), **dict(zip(model.parameters, p)), TIME: t}
+    return mapping, t, y, p
+
+
+def _cse(exprs: list, order: str) -> tuple[list, list]:
+    """Common subexpressions named ``x0, x1, ...`` (each block numbers its own)."""
+    symbols = (sp.Symbol(f"x{i}") for i in itertools.count())
+    return sp.cse(exprs, symbols=symbols, order=order)
+
+
+def _named_matrix(model: Model, names: Names) -> tuple[sp.Matrix, dict]:
+    """COEF with each distinct non-numeric entry a symbol ``coef_i_j``, and those entries."""
+    entries, symbol_of = {}, {}
+    n = len(model.speeds)
+    matrix = sp.zeros(n, n)
+    for i in range(n):
+        for j in range(n):
+            expr = lean(names.plain(model.mass_matrix[i, j]))
+            if expr.is_Number:
+                matrix[i, j] = expr
+                continue
+            if expr not in symbol_of:
+                symbol_of[expr] = sp.Symbol(names.take(f"coef_{i + 1}_{j + 1}"))
+                entries[symbol_of[expr]] = expr
+            matrix[i, j] = symbol_of[expr]
+    return matrix, entries
+
+
+def _solve(solve: Solve) -> Solve:
+    """``solve`` in closed form (adjugate / determinant) when it is small enough."""
+    n = solve.matrix.rows
+    if n > CLOSED_FORM:
+        return solve
+    det = solve.matrix.det(method="laplace")
+    if det == 0:
+        raise AlrunError("the mass matrix is singular for every state")
+    steps = []
+    if not (det.is_Symbol or det.is_Number):
+        steps = [(sp.Symbol("det"), det)]
+        det = sp.Symbol("det")
+    adjugate = solve.matrix.adjugate(method="laplace")
+    values = [(name, sum((adjugate[i, j] * b for j, b in enumerate(solve.rhs)), sp.S.Zero) / det)
+              for i, name in enumerate(solve.unknowns)]
+    return Solve(solve.matrix, solve.rhs, solve.unknowns, det, steps, values)
 
 
 def _expanded_terms(expr: sp.Expr) -> int:

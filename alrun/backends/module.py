@@ -1,31 +1,36 @@
 """Model -> the source of a small Python module computing its numbers fast.
 
 The module has ``bind(p)``: given the parameter values, it returns ``rhs(t, y)`` (the
-state derivative, a list) and ``outputs(t, y)`` (the output columns, unscaled).  Why
-source and not ``lambdify``: plain Python floats and ``math`` functions on a few dozen
-terms cost well under a microsecond, where NumPy's per-call overhead is ~10 us; the
-common subexpressions that depend only on parameters are computed once in ``bind``;
-and ``COEF * u' = RHS`` is solved by unrolled elimination for small systems (LAPACK's
-``dgesv`` for larger ones).  The text is made from the model's SymPy objects, never
-from the user's script, and it needs only ``math``, NumPy, SciPy and alrun to run, so it can
+state derivative, a list) and ``outputs(t, y)`` (the output columns, unscaled).  It is
+printed from ``lower.py``'s lowered system, like the programs of ``--emit``; what this
+printer adds is speed.  Why source and not ``lambdify``: plain Python floats and
+``math`` functions on a few dozen terms cost well under a microsecond, where NumPy's
+per-call overhead is ~10 us; the steps that depend only on parameters are computed
+once in ``bind``; and a dense solve of ``COEF * u' = RHS`` is unrolled elimination for
+small systems (LAPACK's ``dgesv`` for larger ones).  The text holds no script text but
+checked identifiers and needs only ``math``, NumPy, SciPy and alrun to run, so it can
 be cached on disk and loaded without SymPy.
 """
 
 from __future__ import annotations
 
-import sympy as sp
+import builtins
+import math
+
 from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
 
-from .frames import fold
-from .model import Model
+from ..model import Model
+from .lower import Block, Names, Solve, lower
 
-#: Systems with at most this many speeds are solved by unrolled elimination.
+#: Dense solves of at most this many speeds are unrolled elimination.
 SMALL_SOLVE = 4
-#: Entries with at most this many operations are tidied (``_tidy``) before printing.
-TIDY_LIMIT = 120
+#: Names the module uses for itself, and the shapes of its own generated names.
+RESERVED = set(dir(builtins)) | set(dir(math)) | {
+    "numpy", "bind", "rhs", "outputs", "p", "y", "t", "dq", "f", "NAME", "_solve", "_AlrunError"}
+GENERATED = r"a\d+_\d+|b\d+|s\d+"
 
-HEADER = '''"""alrun's numeric functions for {name}: generated, do not edit."""
+HEADER = '''"""alrun's numeric functions for one model: generated, do not edit."""
 {imports}import numpy
 from alrun.errors import AlrunError as _AlrunError
 
@@ -40,73 +45,61 @@ def _solve(t, rows, b):
         raise _AlrunError(f"the mass matrix is singular at t = {{t:g}}")
     return x.tolist()
 
+
 '''
+SINGULAR = 'raise _AlrunError(f"the mass matrix is singular at t = {t:g}")'
 
 
 class Unprintable(Exception):
     """The model holds a function that has no plain-Python spelling."""
 
 
-def plain_symbols(model: Model) -> tuple[dict, sp.Symbol, list, list]:
-    """Functions of time -> plain symbols ``t``, ``y0...`` (states), ``p0...`` (parameters)."""
-    from sympy.physics.vector import dynamicsymbols
-
-    t = sp.Symbol("t")
-    y = [sp.Symbol(f"y{i}") for i in range(len(model.states))]
-    p = [sp.Symbol(f"p{i}") for i in range(len(model.parameters))]
-    mapping = {**dict(zip(model.states, y)), **dict(zip(model.parameters, p)),
-               dynamicsymbols._t: t}
-    return mapping, t, y, p
-
-
 def generate(model: Model) -> str:
     """The module's source; raises ``Unprintable`` for functions Python cannot spell."""
-    mapping, _, y, p = plain_symbols(model)
-
-    def plain(exprs):
-        return [_tidy(sp.S(e).xreplace(mapping)) for e in exprs]
-
-    n = len(model.speeds)
-    derivative = plain(model.kindiffs)
-    if n:
-        derivative += plain(model.mass_matrix) + plain(model.forcing)
+    names = Names(model, RESERVED, GENERATED)
+    lowered = lower(model, names, order="none")
+    parameters = [names.symbols[p] for p in model.parameters]
+    states = [names.symbols[s] for s in model.states]
     printer = PythonCodePrinter({"fully_qualified_modules": False, "strict": True})
-    constant, steps, values = _shared(derivative, set(p))
-    lines = ["def bind(p):",
-             '    """rhs(t, y) and outputs(t, y) for the parameter values p."""']
-    if p:
-        lines.append(f"    {_names(p)}, = p.tolist()")
+    constant, varying = _bind_time(lowered.derivatives.steps, set(parameters))
+    lines = ["def bind(p):", '    """rhs(t, y) and outputs(t, y) for the parameter values p."""']
+    if parameters:
+        lines.append(f"    {_names(parameters)}, = p.tolist()")
     lines += [f"    {s} = {_print(printer, e)}" for s, e in constant]
     lines += ["", "    def rhs(t, y):",
-              f"        {_names(y)}, = y if y.__class__ is list else y.tolist()  # floats"]
-    lines += [f"        {s} = {_print(printer, e)}" for s, e in steps]
-    lines += _solution([_print(printer, e) for e in values], len(model.kindiffs), n)
-    lines += ["", *_outputs(plain(c.expr for c in model.columns), y, p),
-              "", "    return rhs, outputs", ""]
+              f"        {_names(states)}, = y if y.__class__ is list else y.tolist()  # floats"]
+    lines += [f"        {s} = {_print(printer, e)}" for s, e in varying]
+    dq = [_print(printer, e) for e in lowered.derivatives.values]
+    lines += _solution(printer, dq, lowered.solve)
+    lines += ["", *_outputs(lowered.outputs, states, parameters), "", "    return rhs, outputs", ""]
     used = sorted(printer.module_imports.get("math", ()))
     imports = f"from math import {', '.join(used)}\n" if used else ""
     return HEADER.format(name=model.name, imports=imports) + "\n".join(lines)
 
 
-def _outputs(exprs, y, p) -> list:
+def _bind_time(steps: list, parameters: set) -> tuple[list, list]:
+    """The steps of parameters only (computed once per ``bind``), and the rest."""
+    known = set(parameters)
+    constant, varying = [], []
+    for symbol, expr in steps:
+        if expr.free_symbols <= known:
+            constant.append((symbol, expr))
+            known.add(symbol)
+        else:
+            varying.append((symbol, expr))
+    return constant, varying
+
+
+def _outputs(block: Block, states: list, parameters: list) -> list:
     """``outputs(t, y)`` on NumPy scalars: called once a row, it keeps NumPy's meaning of
     ``1/0`` (inf) and ``sqrt(-1)`` (nan) for the table, where Python floats would raise."""
     printer = NumPyPrinter({"fully_qualified_modules": True, "strict": True})
-    steps, values = sp.cse(exprs, symbols=sp.numbered_symbols("w"), order="none")
     lines = ["    def outputs(t, y):", "        with numpy.errstate(all='ignore'):",
-             f"            {_names(y)}, = numpy.asarray(y, dtype=float)"]
-    if p:
-        lines.append(f"            {_names(p)}, = numpy.asarray(p, dtype=float)")
-    lines += [f"            {s} = {_print(printer, e)}" for s, e in steps]
-    return lines + [f"            return [{', '.join(_print(printer, e) for e in values)}]"]
-
-
-def _tidy(expr):
-    """Fold ``sin^2 + cos^2`` and angle sums in a small entry that has such squares
-    (project2's COEF shrinks from 101 operations to 40, Autolev's own form); large
-    entries are left as derived, since expanding them costs more than it saves."""
-    squares = any(isinstance(power.base, (sp.sin, sp.cos)) for power in expr.atoms(sp.Pow))
-    return fold(expr) if squares and sp.count_ops(expr) <= TIDY_LIMIT else expr
+             f"            {_names(states)}, = numpy.asarray(y, dtype=float)"]
+    if parameters:
+        lines.append(f"            {_names(parameters)}, = numpy.asarray(p, dtype=float)")
+    lines += [f"            {s} = {_print(printer, e)}" for s, e in block.steps]
+    return lines + [f"            return [{', '.join(_print(printer, e) for e in block.values)}]"]
 
 
 def _names(symbols) -> str:
@@ -120,44 +113,21 @@ def _print(printer, expr) -> str:
         raise Unprintable(str(error)) from None
 
 
-def _shared(exprs, parameters: set):
-    """Common subexpressions: (those of parameters only, once per ``bind``; the rest; values)."""
-    steps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="none")
-    known = set(parameters)
-    constant, varying = [], []
-    for symbol, expr in steps:
-        if expr.free_symbols <= known:
-            constant.append((symbol, expr))
-            known.add(symbol)
-        else:
-            varying.append((symbol, expr))
-    names = sp.numbered_symbols("k")
-    for i, value in enumerate(reduced):  # whole values of parameters only: once, too
-        if not value.is_Number and value.free_symbols <= known:
-            name = next(names)
-            constant.append((name, value))
-            reduced[i] = name
-    return constant, _needed(varying, reduced), reduced
-
-
-def _needed(steps, values) -> list:
-    """The steps that ``values`` depend on, in order (outputs need few of rhs's)."""
-    wanted = set().union(*(sp.S(v).free_symbols for v in values)) if values else set()
-    kept = []
-    for symbol, expr in reversed(steps):
-        if symbol in wanted:
-            kept.append((symbol, expr))
-            wanted |= expr.free_symbols
-    return kept[::-1]
-
-
-def _solution(values: list, nq: int, n: int) -> list:
+def _solution(printer, dq: list, solve: Solve | None) -> list:
     """Lines that solve ``COEF * u' = RHS`` and return ``[q'..., u'...]``."""
-    dq = values[:nq]
-    if not n:
+    if solve is None:
         return [f"        return [{', '.join(dq)}]"]
-    coef, b = values[nq:nq + n * n], values[nq + n * n:]
     lines = [f"        dq = [{', '.join(dq)}]"]
+    unknowns = ", ".join(str(u) for u in solve.unknowns)
+    if solve.values is not None:  # closed form
+        lines += [f"        {s} = {_print(printer, e)}" for s, e in solve.steps]
+        if not solve.det.is_Number:
+            lines += [f"        if {solve.det} == 0.0:", f"            {SINGULAR}"]
+        lines += [f"        {s} = {_print(printer, e)}" for s, e in solve.values]
+        return lines + [f"        return dq + [{unknowns}]"]
+    n = solve.matrix.rows
+    coef = [_print(printer, e) for e in solve.matrix]
+    b = [str(r) for r in solve.rhs]
     if n > SMALL_SOLVE:
         rows = ", ".join("[" + ", ".join(coef[i * n:(i + 1) * n]) + "]" for i in range(n))
         return lines + [f"        return dq + _solve(t, [{rows}], [{', '.join(b)}])"]

@@ -2,7 +2,7 @@
 
 The state vector is ``[coordinates..., speeds...]`` and the parameter vector follows
 ``model.parameters``.  The functions come from a generated Python module
-(``codegen.py``: plain floats, common subexpressions, an unrolled solve of
+(``module.py``: plain floats, common subexpressions, an unrolled solve of
 ``COEF * u' = RHS`` for small systems), or for larger systems from SymEngine's compiled
 code when it is installed (``compiled.py``); a model holding a function that plain
 Python cannot spell falls back to SymPy's ``lambdify`` with NumPy.
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import AlrunError
+from ..errors import AlrunError
 
 
 @dataclass
@@ -76,7 +76,7 @@ def compile_model(model, source: str | None = None) -> Numeric:
     """
     refuse_unsolvable(model)
     from . import compiled
-    from .codegen import SMALL_SOLVE, Unprintable, generate
+    from .module import SMALL_SOLVE, Unprintable, generate
 
     factors = np.array([c.factor for c in model.columns])
     if len(model.speeds) > SMALL_SOLVE and compiled.available():
@@ -102,9 +102,9 @@ def _lambdified(model) -> Callable:
     """``bind`` built on ``lambdify``: slower, but it prints any SymPy function."""
     import sympy as sp
 
-    from .codegen import plain_symbols
+    from .lower import positional
 
-    mapping, t, y, p = plain_symbols(model)
+    mapping, t, y, p = positional(model)
 
     def plain(exprs):
         return [sp.S(e).xreplace(mapping) for e in exprs]

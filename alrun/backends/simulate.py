@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import AlrunError
+from ..errors import AlrunError
+from ..model import Model, degree_factor, settings
 from .integrate import StepTooSmall, integrate
-from .model import Model, degree_factor, settings
 from .numeric import Numeric, compile_model
 
 #: What plain-float arithmetic raises: 1/0, overflow in ``**`` and math's domain errors.
@@ -83,9 +83,9 @@ def violated_constraints(model: Model, inputs: Inputs, tolerance: float = 1e-6) 
     configuration constraint only if it holds at the start."""
     import sympy as sp
 
-    from .codegen import plain_symbols
+    from .lower import positional
 
-    mapping, t, y, p = plain_symbols(model)
+    mapping, t, y, p = positional(model)
     broken = []
     for constraint in model.constraints:
         plain = sp.S(constraint).xreplace(mapping)
@@ -106,7 +106,7 @@ class Run:
     Columns are NumPy arrays by name, ignoring case: ``run["q2"]``, ``run.q2`` or
     ``run.column("q2")``; ``run.t`` is the time of each row.
 
-    >>> run = alrun.load("examples/project2.al").simulate(tfinal=0.5)  # doctest: +SKIP
+    >>> run = alrun.simulate(alrun.load("examples/project2.al"), tfinal=0.5)  # doctest: +SKIP
     >>> run.t[-1], run["q2"].shape  # doctest: +SKIP
     (0.5, (6,))
     """

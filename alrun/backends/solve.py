@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from .codegen import plain_symbols
-from .errors import AlrunError
-from .model import Model
+from ..errors import AlrunError
+from ..model import Model
+from .lower import positional
 from .simulate import Inputs, Run
 
 
@@ -22,7 +22,7 @@ def solve(model: Model, inputs: Inputs) -> Run:
     if model.algebraic is None:
         raise AlrunError("the script has no CODE ALGEBRAIC or CODE NONLINEAR equations")
     kind, equations, unknowns = model.algebraic
-    mapping, t, _, p = plain_symbols(model)
+    mapping, t, _, p = positional(model)
     x = [sp.Symbol(f"x{i}") for i in range(len(unknowns))]
     mapping.update(dict(zip(unknowns, x)))
     plain = [sp.S(e).xreplace(mapping) for e in equations]

@@ -2,10 +2,10 @@
 
 Three jobs, each asked for by a stage that found a problem:
 
-- ``AUTOLEV_NAMES`` is the one table of Autolev 4.1 commands and functions, so a name
-  Autolev knows but alrun does not implement yet gets "ENCODE is not supported yet"
-  rather than a misleading syntax or "unknown function" error; an unknown name gets
-  the nearest known one ("did you mean SIMPROT?").
+- ``vocabulary.AUTOLEV_NAMES`` is the one table of Autolev 4.1 commands and functions,
+  so a name Autolev knows but alrun does not implement yet gets "ZEE is not supported
+  yet" rather than a misleading syntax or "unknown function" error; an unknown name
+  gets the nearest known one ("did you mean SIMPROT?").
 - ``open_brackets`` finds the brackets still open where the parser stopped, so a
   syntax error can say "expected ')' to close SIMPROT(" and point at the opening one.
 - ``evaluation_guard`` puts the statement's line on what evaluation could not do: a
@@ -20,40 +20,13 @@ import re
 from contextlib import contextmanager
 from dataclasses import dataclass
 
-from .errors import AlrunError, InternalError
-from .statements import Location
-
-#: Commands and functions of Autolev 4.1, whether alrun implements them or not.
-#: (Statements the grammar reads itself -- declarations, UNITS, INPUT, OUTPUT, ENCODE,
-#: CODE, SAVE and the settings -- are not listed; MASS and INERTIA are, as functions.)
-AUTOLEV_NAMES = frozenset(re.findall(r"\w+", """
-    a1pt a2pts abs acos angvel animate arrange asin atan atan2 ceil check cm coef cols
-    constrain cos cosh cross d det diagmat dircos display dot dt eig element
-    evaluate exclude exp expand explicit express factor factorial floor force fr frstar
-    getcoef gravity include inertia int inv jacobian kane ke list log log10 mag mass matrix
-    max min momentum nicheck nint partials polynomial print record replace rhs roots
-    round rows run sign simprot sin sinh solve sqrt tan tanh taylor torque trace
-    transpose unitvec v1pt v2pts vector zee kindiffs spline recall plot
-"""))
-
-#: The grammar's own statement words, only for suggesting a spelling ("CONSTNATS").
-STATEMENT_WORDS = frozenset(re.findall(r"\w+", """
-    newtonian frames bodies particles points constants variables motionvariables
-    specified imaginary units input output encode code save autoz autorhs degrees digits
-"""))
-
-
-def implemented() -> set:
-    """The function and command names the evaluator has handlers for (lower case)."""
-    from . import evaluate
-
-    return set(evaluate.MATH) | set(evaluate.FUNCTIONS) | set(evaluate.COMMANDS)
+from ..errors import AlrunError, InternalError, Location
+from ..vocabulary import UNSUPPORTED
 
 
 def is_unsupported(word: str) -> bool:
     """True for an Autolev command or function that alrun does not implement yet."""
-    key = word.lower()
-    return key in AUTOLEV_NAMES and key not in implemented()
+    return word.lower() in UNSUPPORTED
 
 
 def unsupported(word: str, loc: Location) -> AlrunError:
@@ -67,10 +40,10 @@ def did_you_mean(word: str, candidates) -> str:
     return f" (did you mean {spelled[close[0]]}?)" if close else ""
 
 
-def unknown_function(name: str, loc: Location, kind_of=None) -> AlrunError:
+def unknown_function(name: str, loc: Location, kind_of=None, known=()) -> AlrunError:
     """An unknown ``NAME(...)``: a declared name (``k(a+b)`` for ``k*(a+b)``), a known
-    command not supported yet, or a misspelling of a known one.  ``kind_of(name)`` is
-    the kind a name is declared as, or None.
+    command not supported yet, or a misspelling of one of ``known`` (the evaluator's
+    names).  ``kind_of(name)`` is the kind a name is declared as, or None.
     """
     kind = kind_of(name) if kind_of else None
     if kind is not None:
@@ -78,9 +51,8 @@ def unknown_function(name: str, loc: Location, kind_of=None) -> AlrunError:
                           "to multiply)", loc)
     if is_unsupported(name):
         return unsupported(name, loc)
-    known = sorted(n.upper() for n in implemented())
     return AlrunError(f"{name} is not an Autolev function or command"
-                      f"{did_you_mean(name, known)}", loc)
+                      f"{did_you_mean(name, sorted(n.upper() for n in known))}", loc)
 
 
 def undeclared(name: str, loc: Location, declared) -> AlrunError:

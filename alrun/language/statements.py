@@ -11,17 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-
-@dataclass(frozen=True)
-class Location:
-    """Where a node starts: ``str()`` gives ``file:line:col`` (1-based)."""
-
-    file: str
-    line: int
-    column: int
-
-    def __str__(self) -> str:
-        return f"{self.file}:{self.line}:{self.column}"
+from ..errors import Location
 
 
 # ----------------------------------------------------------------- expressions

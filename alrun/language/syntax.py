@@ -17,9 +17,10 @@ from pathlib import Path
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
+from ..errors import AlrunError
+from ..vocabulary import AUTOLEV_NAMES, STATEMENT_WORDS
 from . import diagnostics
 from . import statements as st
-from .errors import AlrunError
 
 #: How lark's terminal names read to an Autolev user.
 TOKEN_WORDS = {
@@ -39,10 +40,10 @@ TOKEN_WORDS = {
 
 def grammar_text() -> str:
     """The grammar, from the installed package or, in a source checkout, ``grammar/``."""
-    packaged = resources.files("alrun") / "autolev.lark"
+    packaged = resources.files("alrun.language") / "autolev.lark"
     if packaged.is_file():
         return packaged.read_text(encoding="utf-8")
-    return (Path(__file__).resolve().parent.parent / "grammar" / "autolev.lark").read_text(
+    return (Path(__file__).resolve().parents[2] / "grammar" / "autolev.lark").read_text(
         encoding="utf-8"
     )
 
@@ -333,7 +334,7 @@ def _unmatched(closer: str, scan, text: str, loc: st.Location) -> AlrunError:
 
 def _misspelled_command(word, text: str, offset: int, path: str):
     """``ENCDOE x``: a first word, not a command, followed by what only a command takes."""
-    known = diagnostics.AUTOLEV_NAMES | diagnostics.STATEMENT_WORDS
+    known = AUTOLEV_NAMES | STATEMENT_WORDS
     if word is None or word[0].lower() in known or _is_keyword(word[0]) \
             or text[word[1] + len(word[0]) : offset].strip():
         return None

@@ -10,11 +10,11 @@ from __future__ import annotations
 import sympy as sp
 from sympy.physics.vector import dynamicsymbols
 
+from ..errors import AlrunError
+from ..language import statements as st
 from . import dynamics as dyn
 from . import frames
 from . import kinematics as kin
-from . import statements as st
-from .errors import AlrunError
 from .functions import eigen, kind_of
 
 TIME = dynamicsymbols._t

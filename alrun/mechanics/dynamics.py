@@ -10,8 +10,8 @@ from __future__ import annotations
 import sympy as sp
 from sympy.physics.vector import Dyadic, Vector, dynamicsymbols
 
+from ..errors import AlrunError
 from . import kinematics as kin
-from .errors import AlrunError
 from .frames import cross, derivative, dot, rotation_functions
 from .workspace import Workspace
 

@@ -14,14 +14,16 @@ from dataclasses import dataclass
 import sympy as sp
 from sympy.physics.vector import Vector, dynamicsymbols
 
-from . import diagnostics, functions
+from ..errors import AlrunError
+from ..language import diagnostics
+from ..language import statements as st
+from ..vocabulary import MATH
 from . import dynamics as dyn
+from . import functions
 from . import kinematics as kin
-from . import statements as st
 from .commands import COMMANDS
 from .commands import FUNCTIONS as MECHANICS
-from .errors import AlrunError
-from .functions import MATH, kind_of
+from .functions import kind_of
 from .workspace import CONSTANT, FRAME, IMAGINARY, POINT, SPECIFIED, VARIABLE, Workspace
 
 TIME = dynamicsymbols._t
@@ -474,7 +476,7 @@ class Evaluator:
             return FUNCTIONS[name](self, node)
         if name in COMMANDS:
             raise AlrunError(f"{node.name} is a command, not a function", node.loc)
-        raise diagnostics.unknown_function(node.name, node.loc, self.ws.kind)
+        raise diagnostics.unknown_function(node.name, node.loc, self.ws.kind, IMPLEMENTED)
 
     # --------------------------------------------------------------- helpers
     def _args(self, node: st.Call, count: int | tuple) -> list:
@@ -554,3 +556,5 @@ def _expand(name: str, ranges: list) -> list:
 
 #: Every Autolev function: the algebra, then the mechanics (``commands.py``).
 FUNCTIONS = {**functions.FUNCTIONS, **MECHANICS}
+#: Every function and command name the evaluator has a handler for.
+IMPLEMENTED = frozenset(MATH) | frozenset(FUNCTIONS) | frozenset(COMMANDS)

@@ -16,6 +16,8 @@ from sympy.core.function import AppliedUndef
 from sympy.physics.vector import ReferenceFrame, Vector
 from sympy.simplify.fu import TR10i
 
+from ..algebra import fold
+
 
 class Frame(ReferenceFrame):
     """A ``ReferenceFrame`` whose ``dcm`` to a distant frame is composed and shortened."""
@@ -119,15 +121,3 @@ def express(vector: Vector, frame) -> Vector:
     """
     expressed = vector.express(frame)
     return Vector([(part.applyfunc(fold), f) for part, f in expressed.args])
-
-
-def fold(entry):
-    """Expand, write ``sin(x)^2`` as ``1 - cos(x)^2``, fold sums of angles; keep the shorter."""
-    if not entry.has(sp.sin, sp.cos):
-        return entry
-    expanded = sp.expand(entry)
-    squares = {s: (1 - sp.cos(s.base.args[0]) ** 2) * s.base ** (s.exp - 2)
-               for s in expanded.atoms(sp.Pow)
-               if isinstance(s.base, sp.sin) and s.exp.is_Integer and s.exp >= 2}
-    folded = TR10i(sp.expand(expanded.xreplace(squares)))
-    return folded if sp.count_ops(folded) < sp.count_ops(entry) else entry

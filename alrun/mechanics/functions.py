@@ -12,8 +12,8 @@ import numpy as np
 import sympy as sp
 from sympy.physics.vector import Dyadic, Vector
 
-from . import statements as st
-from .errors import AlrunError
+from ..errors import AlrunError
+from ..language import statements as st
 
 
 def kind_of(value) -> str:
@@ -24,28 +24,6 @@ def kind_of(value) -> str:
     if isinstance(value, sp.MatrixBase):
         return "matrix"
     return "scalar"
-
-
-def _truncate(x):
-    """INT: the whole part, toward zero (INT(1.5) = 1, INT(-1.5) = -1)."""
-    return sp.sign(x) * sp.floor(sp.Abs(x))
-
-
-def _round(x):
-    """ROUND: the nearest whole number, halves away from zero."""
-    return sp.sign(x) * sp.floor(sp.Abs(x) + sp.Rational(1, 2))
-
-
-#: Scalar functions of one argument: Autolev name -> SymPy function.
-MATH = {
-    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "cot": sp.cot, "sec": sp.sec, "csc": sp.csc,
-    "asin": sp.asin, "acos": sp.acos, "atan": sp.atan, "acot": sp.acot,
-    "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh, "asinh": sp.asinh, "acosh": sp.acosh,
-    "atanh": sp.atanh, "sqrt": sp.sqrt, "exp": sp.exp, "log": sp.log,
-    "log10": lambda x: sp.log(x, 10), "abs": sp.Abs, "sign": sp.sign, "sqr": lambda x: x**2,
-    "factorial": sp.factorial, "ceil": sp.ceiling, "floor": sp.floor, "int": _truncate,
-    "round": _round,
-}
 
 
 def entrywise(value, function):

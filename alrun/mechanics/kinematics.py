@@ -8,11 +8,12 @@ Every computed result has the kinematical equations (``q1' = u1``) applied.
 
 from __future__ import annotations
 
+import itertools
 from collections import deque
 
 from sympy.physics.vector import Vector
 
-from .errors import AlrunError
+from ..errors import AlrunError
 from .frames import cross
 from .workspace import Workspace
 
@@ -69,7 +70,7 @@ def position(ws: Workspace, start: str, end: str, loc=None) -> Vector:
                 f"{ws.name_of(end)} are taken to coincide (0>)")
         return Vector(0)
     total = Vector(0)
-    for a, b in zip(path, path[1:]):
+    for a, b in itertools.pairwise(path):
         total += ws.positions[(a, b)]
     return total
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 from sympy.physics.vector import ReferenceFrame, dynamicsymbols
 
-from .errors import AlrunError
+from ..errors import AlrunError
 from .frames import Frame
 
 TIME = dynamicsymbols._t

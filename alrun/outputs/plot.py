@@ -17,9 +17,9 @@ import io
 import textwrap
 from pathlib import Path
 
-from .errors import UsageError
-from .model import TIME, Model
-from .simulate import Run
+from ..backends.simulate import Run
+from ..errors import UsageError
+from ..model import TIME, Model
 from .table import write_atomic
 
 ROW_HEIGHT = 1.9  # inches per stacked time plot

@@ -14,7 +14,7 @@ from sympy.core.function import AppliedUndef
 from sympy.physics.vector import Vector, dynamicsymbols
 from sympy.printing.str import StrPrinter
 
-from .evaluate import MATH
+from ..vocabulary import MATH
 from .tidy import Ordering, Tidy
 
 TIME = dynamicsymbols._t

@@ -25,25 +25,21 @@ import sympy as sp
 from sympy.printing.codeprinter import PrintMethodNotImplementedError
 from sympy.printing.pycode import PythonCodePrinter
 
-from .. import __version__
-from ..errors import AlrunError
-from ..model import Model, degree_factor, settings
-from ..simulate import given_inputs, input_key
+from ... import __version__
+from ...backends.lower import Lowered, Names, Solve, lower
+from ...backends.simulate import given_inputs, input_key
+from ...errors import AlrunError
+from ...model import Model, degree_factor, settings
 from ..table import CELL_FORMAT, format_table, heading
-from .codegen import Names, lean
 from .python_template import TEMPLATE
 
 WIDTH = 79  # PEP 8
 INDENT = "    "
-#: Systems up to this many speeds get a closed-form solve in plain ``math`` code.
-CLOSED_FORM = 3
 #: Names the emitted program uses for its own purposes, which script names avoid.
 RESERVED = set(keyword.kwlist) | set(dir(builtins)) | {
     "t", "state", "constants", "math", "np", "solve_ivp", "det", "coef", "rhs", "DEG_TO_RAD",
     "RAD_TO_DEG", "l", "I", "O",  # the last three: E741, ambiguous names
 }
-#: The program's generated names (temporaries, COEF and RHS entries), also avoided.
-GENERATED = r"x\d+|coef_\d+_\d+|rhs_\d+"
 BINARY = {"+", "-", "*", "/"}
 SINGULAR = 'raise ArithmeticError(f"the mass matrix is singular at t = {t:g}")'
 #: The settings block: Autolev's names, and the unit of each (``t`` means time's unit).
@@ -60,16 +56,17 @@ def emit(model: Model, overrides: dict | None = None) -> str:
     """The program's text; ``overrides`` (lower-case name -> value) become its defaults."""
     if not model.has_dynamics:
         raise AlrunError("the script has no equations of motion to emit (no KANE())")
-    names = Names(model, RESERVED, GENERATED)
+    names = Names(model, RESERVED)
+    lowered = lower(model, names)
     given = given_inputs(model, overrides)
     blocks = {
         "header": _header(model),
-        "imports": _imports(len(model.speeds)),
+        "imports": _imports(lowered),
         "inputs": _inputs(model, names, given),
         "degrees": _degrees(model, names, given),
         "table": _table(model),
-        "derivatives": _derivatives(model, names),
-        "outputs": _outputs(model, names),
+        "derivatives": _derivatives(model, lowered),
+        "outputs": _outputs(model, lowered),
     }
     return Template(TEMPLATE).substitute(blocks)
 
@@ -92,8 +89,9 @@ def _docstring_safe(text: str) -> str:
     return text.replace("\\", "/").replace('"', "'")
 
 
-def _imports(n: int) -> str:
-    numpy = "" if n <= CLOSED_FORM else "import numpy as np\n"
+def _imports(lowered: Lowered) -> str:
+    dense = lowered.solve is not None and lowered.solve.values is None
+    numpy = "import numpy as np\n" if dense else ""
     return f"{numpy}from scipy.integrate import solve_ivp"
 
 
@@ -139,7 +137,7 @@ def _degrees(model: Model, names: Names, given: dict) -> str:
 
 
 def _table(model: Model) -> str:
-    """The file name, the heading lines and the row format of ``alrun.table``."""
+    """The file name, the heading lines and the row format of ``alrun.outputs.table``."""
     filename = f"{model.name}.1"
     names, units = [c.name for c in model.columns], [c.unit for c in model.columns]
     top = format_table(filename, names, units, [])
@@ -153,21 +151,11 @@ def _table(model: Model) -> str:
     ])
 
 
-def _derivatives(model: Model, names: Names) -> str:
+def _derivatives(model: Model, lowered: Lowered) -> str:
     """``derivatives(t, state, constants)``: kinematical equations and the u' solve."""
-    n = len(model.speeds)
-    matrix, entries = _named_matrix(model, names)
-    forcing = {sp.Symbol(names.take(f"rhs_{i + 1}")): lean(names.plain(e))
-               for i, e in enumerate(model.forcing)}
-    kinematic = [lean(names.plain(e)) for e in model.kindiffs]
-    accelerations = [sp.Symbol(names.take(f"{names.of(u)}p")) for u in model.speeds]
-    pairs, left = sp.cse([*kinematic, *entries.values(), *forcing.values()],
-                         symbols=names.temporaries("x"), order="canonical")
-    k, m = len(kinematic), len(entries)
-    body = [*pairs, *zip(entries, left[k:k + m]), *zip(forcing, left[k + m:])]
-    solve = (_closed_form if n <= CLOSED_FORM else _numpy_solve)(
-        matrix, list(forcing), accelerations)
+    names, block, solve = lowered.names, lowered.derivatives, lowered.solve
     states = ", ".join(names.of(s) for s in model.states)
+    unknowns = solve.unknowns if solve else []
     docstring = [
         '"""The time derivative of the state, for ``solve_ivp``.', "",
         *textwrap.wrap(
@@ -177,9 +165,10 @@ def _derivatives(model: Model, names: Names) -> str:
             f"Returns [{_primed(model.states, names)}].", WIDTH - 4, break_long_words=False),
         '"""',
     ]
-    used = [e for _, e in body] + left[:k]
-    lines = [*docstring, *_unpack(model, names, used), *_assign(body), *solve,
-             *_code("return ", f"[{', '.join(map(_print, [*left[:k], *accelerations]))}]")]
+    used = [e for _, e in block.steps] + block.values
+    lines = [*docstring, *_unpack(model, names, used), *_assign(block.steps),
+             *(_solve(solve) if solve else []),
+             *_code("return ", f"[{', '.join(map(_print, [*block.values, *unknowns]))}]")]
     return "def derivatives(t, state, constants):\n" + _indented(lines)
 
 
@@ -187,71 +176,36 @@ def _primed(things: list, names: Names) -> str:
     return ", ".join(f"{names.of(s)}'" for s in things)
 
 
-def _named_matrix(model: Model, names: Names) -> tuple[sp.Matrix, dict]:
-    """COEF with each distinct non-numeric entry a symbol ``coef_i_j``, and those entries.
-
-    The mass matrix is symmetric, so this computes each off-diagonal entry once.
-    """
-    entries, symbol_of = {}, {}
-    n = len(model.speeds)
-    matrix = sp.zeros(n, n)
-    for i in range(n):
-        for j in range(n):
-            expr = lean(names.plain(model.mass_matrix[i, j]))
-            if expr.is_Number:
-                matrix[i, j] = expr
-                continue
-            if expr not in symbol_of:
-                symbol_of[expr] = sp.Symbol(names.take(f"coef_{i + 1}_{j + 1}"))
-                entries[symbol_of[expr]] = expr
-            matrix[i, j] = symbol_of[expr]
-    return matrix, entries
-
-
-def _closed_form(matrix: sp.Matrix, forcing: list, accelerations: list) -> list:
-    """The solve as ``adjugate * RHS / det`` in plain arithmetic (fast for small n)."""
-    det = matrix.det(method="laplace")
-    if det == 0:
-        raise AlrunError("the mass matrix is singular for every state; cannot emit a solve")
-    adjugate = matrix.adjugate(method="laplace")
-    lines = []
-    if not (det.is_Symbol or det.is_Number):
-        lines = _code("det = ", _print(det))
-        det = sp.Symbol("det")
-    if not det.is_Number:
-        lines += [f"if {det} == 0:", INDENT + SINGULAR]
-    for i, name in enumerate(accelerations):
-        numerator = sum((adjugate[i, j] * b for j, b in enumerate(forcing)), sp.S.Zero)
-        text = f"({_print(numerator)})" if numerator.is_Add else _print(numerator)
-        lines += _code(f"{name} = ", f"{text} / {_print(det)}")
-    return lines
-
-
-def _numpy_solve(matrix: sp.Matrix, forcing: list, accelerations: list) -> list:
-    rows = ", ".join("[" + ", ".join(map(_print, matrix.row(i))) + "]"
-                     for i in range(matrix.rows))
+def _solve(solve: Solve) -> list:
+    """The speeds' rates: the lowered closed form, or ``numpy.linalg.solve``."""
+    if solve.values is not None:
+        lines = _assign(solve.steps)
+        if not solve.det.is_Number:
+            lines += [f"if {solve.det} == 0:", INDENT + SINGULAR]
+        return lines + _assign(solve.values)
+    rows = ", ".join("[" + ", ".join(map(_print, solve.matrix.row(i))) + "]"
+                     for i in range(solve.matrix.rows))
     return [
         *_code("coef = ", f"np.array([{rows}])"),
-        *_code("rhs = ", f"np.array([{', '.join(map(_print, forcing))}])"),
+        *_code("rhs = ", f"np.array([{', '.join(map(_print, solve.rhs))}])"),
         "try:",
-        *(INDENT + line for line in _code(f"{', '.join(map(str, accelerations))} = ",
+        *(INDENT + line for line in _code(f"{', '.join(map(str, solve.unknowns))} = ",
                                           "np.linalg.solve(coef, rhs)", INDENT * 2)),
         "except np.linalg.LinAlgError:",
         f"{INDENT}{SINGULAR} from None",
     ]
 
 
-def _outputs(model: Model, names: Names) -> str:
+def _outputs(model: Model, lowered: Lowered) -> str:
     """``outputs(t, state, constants)``: the OUTPUT columns, degrees converted."""
-    pairs, left = sp.cse([lean(names.plain(c.expr)) for c in model.columns],
-                         symbols=names.temporaries("x"), order="canonical")
+    block = lowered.outputs
     values = [_print(e) if c.factor == 1.0 else f"{_print(e)} * RAD_TO_DEG"
-              for c, e in zip(model.columns, left)]
+              for c, e in zip(model.columns, block.values)]
     docstring = textwrap.wrap(
         f'"""The OUTPUT columns {", ".join(c.name for c in model.columns)}, in their '
         'units."""', WIDTH - 4, break_long_words=False)
-    lines = [*docstring, *_unpack(model, names, [e for _, e in pairs] + left), *_assign(pairs),
-             *_code("return ", f"[{', '.join(values)}]")]
+    lines = [*docstring, *_unpack(model, lowered.names, [e for _, e in block.steps] + block.values),
+             *_assign(block.steps), *_code("return ", f"[{', '.join(values)}]")]
     return "def outputs(t, state, constants):\n" + _indented(lines)
 
 

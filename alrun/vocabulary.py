@@ -1,0 +1,62 @@
+"""Autolev's words, the tables both the parser and the evaluator need.
+
+The parser (``language/``) uses them to tell a misspelt name from one Autolev has but
+alrun does not implement yet; the evaluator (``mechanics/``) looks scalar functions up
+in ``MATH``; the transcript printer writes SymPy's functions back under these names.
+Keeping the tables here, below every stage, lets each use them without importing
+another stage.  ``tests/test_layout.py`` checks that ``UNSUPPORTED`` and the evaluator's
+handler tables together cover ``AUTOLEV_NAMES``.
+"""
+
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+
+#: Commands and functions of Autolev 4.1, whether alrun implements them or not.
+#: (Statements the grammar reads itself -- declarations, UNITS, INPUT, OUTPUT, ENCODE,
+#: CODE, SAVE and the settings -- are not listed; MASS and INERTIA are, as functions.)
+AUTOLEV_NAMES = frozenset(re.findall(r"\w+", """
+    a1pt a2pts abs acos angvel animate arrange asin atan atan2 ceil check cm coef cols
+    constrain cos cosh cross d det diagmat dircos display dot dt eig element
+    evaluate exclude exp expand explicit express factor factorial floor force fr frstar
+    getcoef gravity include inertia int inv jacobian kane ke list log log10 mag mass matrix
+    max min momentum nicheck nint partials polynomial print record replace rhs roots
+    round rows run sign simprot sin sinh solve sqrt tan tanh taylor torque trace
+    transpose unitvec v1pt v2pts vector zee kindiffs spline recall plot
+"""))
+
+#: The grammar's own statement words, only for suggesting a spelling ("CONSTNATS").
+STATEMENT_WORDS = frozenset(re.findall(r"\w+", """
+    newtonian frames bodies particles points constants variables motionvariables
+    specified imaginary units input output encode code save autoz autorhs degrees digits
+"""))
+
+#: The names of ``AUTOLEV_NAMES`` that the evaluator has no handler for yet.
+UNSUPPORTED = frozenset(re.findall(r"\w+", """
+    animate check display getcoef jacobian kindiffs list max min nicheck nint plot print
+    recall record run spline zee
+"""))
+
+
+def _truncate(x):
+    """INT: the whole part, toward zero (INT(1.5) = 1, INT(-1.5) = -1)."""
+    return sp.sign(x) * sp.floor(sp.Abs(x))
+
+
+def _round(x):
+    """ROUND: the nearest whole number, halves away from zero."""
+    return sp.sign(x) * sp.floor(sp.Abs(x) + sp.Rational(1, 2))
+
+
+#: Scalar functions of one argument: Autolev name -> SymPy function.
+MATH = {
+    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "cot": sp.cot, "sec": sp.sec, "csc": sp.csc,
+    "asin": sp.asin, "acos": sp.acos, "atan": sp.atan, "acot": sp.acot,
+    "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh, "asinh": sp.asinh, "acosh": sp.acosh,
+    "atanh": sp.atanh, "sqrt": sp.sqrt, "exp": sp.exp, "log": sp.log,
+    "log10": lambda x: sp.log(x, 10), "abs": sp.Abs, "sign": sp.sign, "sqr": lambda x: x**2,
+    "factorial": sp.factorial, "ceil": sp.ceiling, "floor": sp.floor, "int": _truncate,
+    "round": _round,
+}
