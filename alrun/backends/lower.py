@@ -150,10 +150,13 @@ def lower(model: Model, names: Names, order: str = "canonical") -> Lowered:
 
 
 def lean(expr: sp.Expr) -> sp.Expr:
-    """``expr`` or an equal form with fewer operations (``algebra.fold``).  An expression
-    whose expansion would exceed ``LEAN_LIMIT`` terms (a product of many sums) is left
-    to ``cse`` alone."""
-    if _expanded_terms(expr) > LEAN_LIMIT:
+    """``expr`` or an equal form with fewer operations (``algebra.fold``), for entries that
+    hold squared sines or cosines (project2's COEF shrinks from 101 operations to 40,
+    Autolev's own form).  Others, and those whose expansion would exceed ``LEAN_LIMIT``
+    terms (a product of many sums), are left to ``cse``: folding them costs more than it
+    saves."""
+    squares = any(isinstance(power.base, (sp.sin, sp.cos)) for power in expr.atoms(sp.Pow))
+    if not squares or _expanded_terms(expr) > LEAN_LIMIT:
         return expr
     return fold(expr)
 
