@@ -1,4 +1,5 @@
-"""Shared fixtures: the example script, the golden files, a derived project2 model."""
+"""Shared fixtures: the example script, the golden files, a derived project2 model, and the
+way to the scripts written by others (``../shared/corpus``), which the project never ships."""
 
 from pathlib import Path
 
@@ -7,6 +8,18 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = ROOT / "tests" / "golden"
 PROJECT2 = ROOT / "examples" / "project2.al"
+OWN_CORPUS = ROOT / "tests" / "corpus"  # scripts this project wrote
+SHARED_CORPUS = ROOT.parent / "shared" / "corpus"  # SymPy's scripts, beside the clone
+
+
+def shared_script(name: str = "") -> Path:
+    """``../shared/corpus/<name>`` (the folder itself for no name), a script written by
+    others; skips the calling test when that folder is absent, as on a fresh clone, which
+    has only the project's own ``tests/corpus``."""
+    if not SHARED_CORPUS.is_dir():
+        pytest.skip(f"../shared/corpus is absent: {name or 'the scripts written by others'} "
+                    f"would be read from {SHARED_CORPUS}; the project never copies them")
+    return SHARED_CORPUS / name
 
 
 @pytest.fixture(autouse=True, scope="session")

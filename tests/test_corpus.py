@@ -1,19 +1,21 @@
-"""Every script of the corpus (tests/corpus, verbatim copies of ../shared/corpus) parses and
-evaluates; a few of the ruletests' results are checked against values worked by hand."""
+"""Every script written by others (SymPy's, in ../shared/corpus) parses and evaluates; a few
+of the ruletests' results are checked against values worked by hand.  The tests skip when
+../shared is absent; tests/test_own_corpus.py covers the same statements on a fresh clone."""
 
 import pytest
 import sympy as sp
-from conftest import ROOT
+from conftest import shared_script
 from sympy.physics.vector import dynamicsymbols
 
 from alrun import api
 
-CORPUS = ROOT / "tests" / "corpus"
-SCRIPTS = sorted(p.name for p in CORPUS.glob("*.al"))
+SCRIPTS = sorted([*(f"ruletest{n}.al" for n in range(1, 13)), "double_pendulum_with_responses.al",
+                  *(f"pydy_{name}.al" for name in ("chaos_pendulum", "double_pendulum",
+                                                   "mass_spring_damper", "non_min_pendulum"))])
 
 
 def test_the_corpus_is_all_there():
-    assert len(SCRIPTS) == 17
+    assert sorted(p.name for p in shared_script().glob("*.al")) == SCRIPTS
 
 
 @pytest.fixture(scope="module")
@@ -23,7 +25,7 @@ def models():
 
 def load(name, cache):
     if name not in cache:
-        cache[name] = api.load(CORPUS / name)
+        cache[name] = api.load(shared_script(name))
     return cache[name]
 
 

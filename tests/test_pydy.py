@@ -11,13 +11,12 @@ import numpy as np
 import pytest
 import sympy as sp
 import sympy.physics.mechanics as me
-from conftest import ROOT
+from conftest import shared_script
 from scipy.integrate import solve_ivp
 
 from alrun import api
 from alrun.errors import AlrunError
 
-CORPUS = ROOT / "tests" / "corpus"
 TIMES = [0.5, 1.0, 2.0]
 TOL = 1e-5
 
@@ -40,7 +39,7 @@ def integrate(kane, values, y0, times):
 
 
 def alrun_rows(script, times, **overrides):
-    model = api.load(CORPUS / script)
+    model = api.load(shared_script(script))
     run = api.simulate(model, tfinal=max(times), **overrides)
     t = run.column("t")
     picks = [int(np.argmin(abs(t - time))) for time in times]
@@ -153,7 +152,7 @@ def test_code_dynamics_to_c_runs_in_python_and_says_so(tmp_path):
 
     from alrun.cli import main
 
-    result = CliRunner().invoke(main, [str(CORPUS / "pydy_double_pendulum.al"),
+    result = CliRunner().invoke(main, [str(shared_script("pydy_double_pendulum.al")),
                                        "--tfinal", "0.05", "--outdir", str(tmp_path)])
     assert result.exit_code == 0, result.output
     assert result.stderr.startswith("CODE DYNAMICS() some_filename.c: alrun ran the dynamics "
@@ -163,7 +162,7 @@ def test_code_dynamics_to_c_runs_in_python_and_says_so(tmp_path):
 
 
 def test_non_minimal_pendulum_without_inputs_is_an_error_not_nans():
-    model = api.load(CORPUS / "pydy_non_min_pendulum.al")  # it has no INPUT: Q1 = 0
+    model = api.load(shared_script("pydy_non_min_pendulum.al"))  # it has no INPUT: Q1 = 0
     with pytest.raises(AlrunError, match="not finite at the initial state") as caught:
         api.simulate(model, tfinal=0.1)
     assert "Q1" in caught.value.message
@@ -172,7 +171,7 @@ def test_non_minimal_pendulum_without_inputs_is_an_error_not_nans():
 def test_a_start_off_the_configuration_constraint_is_reported():
     from alrun.backends.simulate import resolve_inputs, violated_constraints
 
-    model = api.load(CORPUS / "pydy_non_min_pendulum.al")
+    model = api.load(shared_script("pydy_non_min_pendulum.al"))
     on = resolve_inputs(model, {"l": 1, "m": 1, "g": 9.81, "q1": 0.6, "q2": 0.8})
     assert violated_constraints(model, on) == []
     off = resolve_inputs(model, {"l": 1, "m": 1, "g": 9.81, "q1": 0.6, "q2": 0.6})
@@ -185,7 +184,7 @@ def test_a_constraint_with_an_undefined_rate_is_not_checked():
     from alrun import api
     from alrun.backends.simulate import resolve_inputs, violated_constraints
 
-    text = "VARIABLES Z'\n" + (CORPUS / "pydy_non_min_pendulum.al").read_text().replace(
+    text = "VARIABLES Z'\n" + shared_script("pydy_non_min_pendulum.al").read_text().replace(
         "CONFIG[1]=F_C", "CONFIG[1]=F_C + Z'")
     model = api.loads(text, "mutated.al")
     inputs = resolve_inputs(model, {"l": 1, "m": 1, "g": 9.81, "q1": 1, "q2": 0})

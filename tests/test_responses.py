@@ -4,19 +4,19 @@ The script's comments hold Autolev's responses (``% -> NAME = expression``), a s
 golden transcript; every one is compared symbolically with the result alrun echoes.
 """
 
-from conftest import ROOT
+from conftest import shared_script
 from helpers import read_expression, symbolically_equal
 from sympy.physics.vector import Vector
 
 from alrun import api
 from alrun.mechanics.functions import kind_of
 
-SCRIPT = ROOT / "tests" / "corpus" / "double_pendulum_with_responses.al"
+SCRIPT = "double_pendulum_with_responses.al"  # in ../shared/corpus
 
 
 def responses():
     found = []
-    for line in SCRIPT.read_text().splitlines():
+    for line in shared_script(SCRIPT).read_text().splitlines():
         if line.startswith("% -> "):
             name, text = line[5:].split("=", 1)
             found.append((name.strip(), text.strip()))
@@ -33,7 +33,7 @@ def equal(a, b, frame) -> bool:
 
 
 def test_every_response_matches():
-    model = api.load(SCRIPT)
+    model = api.load(shared_script(SCRIPT))
     ws = model.workspace
     echoed = {}
     for result in model.results:

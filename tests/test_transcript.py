@@ -6,7 +6,7 @@ import re
 import pytest
 import sympy as sp
 from click.testing import CliRunner
-from conftest import GOLDEN, PROJECT2, ROOT
+from conftest import GOLDEN, OWN_CORPUS, PROJECT2, shared_script
 from helpers import read_expression, symbolically_equal, transcript_results
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -17,7 +17,6 @@ from alrun.cli import main
 from alrun.outputs.tidy import Ordering, Tidy
 from alrun.outputs.transcript import AutolevPrinter, number, transcript
 
-CORPUS = ROOT / "tests" / "corpus"
 ROUND_TRIP = ["double_pendulum_with_responses", "pydy_double_pendulum", "pydy_chaos_pendulum",
               "ruletest1", "ruletest11", "ruletest12"]
 t = dynamicsymbols._t
@@ -101,7 +100,7 @@ def test_lines_read_as_the_reports(project2_all, n):
 # ------------------------------------------------------- golden: double pendulum
 def test_double_pendulum_matches_autolevs_responses():
     """The ``% -> NAME = expr`` comments are Autolev's own responses to the line above."""
-    model = api.load(CORPUS / "double_pendulum_with_responses.al")
+    model = api.load(shared_script("double_pendulum_with_responses.al"))
     responses = [line[5:].split(" = ", 1) for line in model.source.splitlines()
                  if line.startswith("% -> ")]
     assert len(responses) == 13
@@ -119,7 +118,7 @@ def test_double_pendulum_matches_autolevs_responses():
 
 def test_motion_variables_with_kinematical_equations_are_coordinates():
     """``MOTIONVARIABLES' Q{2}', U{2}'`` with ``Q1' = U1``: Autolev's ZERO has two rows, not four."""
-    model = api.load(CORPUS / "double_pendulum_with_responses.al")
+    model = api.load(shared_script("double_pendulum_with_responses.al"))
     assert [str(s.func) for s in model.coordinates] == ["Q1", "Q2"]
     assert [str(s.func) for s in model.speeds] == ["U1", "U2"]
     assert model.zero.shape == (2, 1) and model.mass_matrix.shape == (2, 2)
@@ -132,7 +131,7 @@ def test_round_trip_project2(project2, project2_all):
 
 @pytest.mark.parametrize("stem", ROUND_TRIP)
 def test_round_trip_corpus(stem):
-    model = api.load(CORPUS / f"{stem}.al")
+    model = api.load(shared_script(f"{stem}.al"))
     check_round_trip(model, transcript(model))
 
 
@@ -305,12 +304,12 @@ def test_a_usage_error_writes_no_transcript(tmp_path):
 
 
 def test_script_without_dynamics_still_gets_its_transcript(tmp_path):
-    script = CORPUS / "ruletest11.al"  # CODE ALGEBRAIC(...) some_filename.c
+    script = OWN_CORPUS / "linear_system.al"  # CODE ALGEBRAIC(...) linear_system.c
     result = CliRunner().invoke(main, [str(script), "--outdir", str(tmp_path)])
     assert result.exit_code == 0, result.output
-    text = (tmp_path / "ruletest11.all").read_text()
-    assert "-> (4) EQN[1] = A11*X + A12*Y - B1" in text
-    assert not (tmp_path / "some_filename.all").exists()
+    text = (tmp_path / "linear_system.all").read_text()
+    assert "-> (5) EQ[1] = A*X + B*Y - F\n" in text and "-> (7) EQ[2] = C*X + D*Y - G\n" in text
+    assert not (tmp_path / "linear_system.c").exists()
 
 
 def test_large_entries_are_printed_as_derived_not_tidied():
