@@ -1,8 +1,12 @@
-"""Test helpers: read Autolev expressions (transcript lines, MATLAB lines) into SymPy."""
+"""Test helpers: read Autolev expressions (transcript lines, MATLAB lines) into SymPy, and
+integrate an independent ``sympy.physics.mechanics`` model tightly."""
 
 from pathlib import Path
 
+import numpy as np
 import sympy as sp
+import sympy.physics.mechanics as me
+from scipy.integrate import solve_ivp
 
 from alrun.language.syntax import parse_expression
 from alrun.mechanics.evaluate import Evaluator
@@ -40,3 +44,20 @@ def transcript_results(path):
             name, expr = rest.split("=", 1)
             results[int(number)] = (name.strip(), expr.strip())
     return results
+
+
+def integrate(kane, values, y0, times):
+    """Integrate a KanesMethod system tightly: states are kane.q then kane.u."""
+    states = list(kane.q) + list(kane.u)
+    t = me.dynamicsymbols._t
+    mass = sp.lambdify((t, states), kane.mass_matrix_full.subs(values), "numpy")
+    force = sp.lambdify((t, states), kane.forcing_full.subs(values), "numpy")
+
+    def rhs(time, y):
+        a = np.array(mass(time, y), float)
+        return np.linalg.solve(a, np.array(force(time, y), float).ravel())
+
+    solution = solve_ivp(rhs, (0, max(times)), y0, method="DOP853", rtol=1e-10, atol=1e-12,
+                         t_eval=times, dense_output=False)
+    assert solution.success
+    return solution.y.T  # one row per time

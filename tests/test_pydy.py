@@ -12,30 +12,13 @@ import pytest
 import sympy as sp
 import sympy.physics.mechanics as me
 from conftest import shared_script
-from scipy.integrate import solve_ivp
+from helpers import integrate
 
 from alrun import api
 from alrun.errors import AlrunError
 
 TIMES = [0.5, 1.0, 2.0]
 TOL = 1e-5
-
-
-def integrate(kane, values, y0, times):
-    """Integrate a KanesMethod system tightly: states are kane.q then kane.u."""
-    states = list(kane.q) + list(kane.u)
-    t = me.dynamicsymbols._t
-    mass = sp.lambdify((t, states), kane.mass_matrix_full.subs(values), "numpy")
-    force = sp.lambdify((t, states), kane.forcing_full.subs(values), "numpy")
-
-    def rhs(time, y):
-        a = np.array(mass(time, y), float)
-        return np.linalg.solve(a, np.array(force(time, y), float).ravel())
-
-    solution = solve_ivp(rhs, (0, max(times)), y0, method="DOP853", rtol=1e-10, atol=1e-12,
-                         t_eval=times, dense_output=False)
-    assert solution.success
-    return solution.y.T  # one row per time
 
 
 def alrun_rows(script, times, **overrides):

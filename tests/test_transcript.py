@@ -49,9 +49,15 @@ def differences(a, b):
 
 
 def equal_values(a, b) -> bool:
-    """Equal entry by entry; expanding is enough for most, ``simplify`` settles the rest."""
-    return all(sp.expand(sp.expand_trig(d)) == 0 or symbolically_equal(d, 0)
+    """Equal entry by entry; expanding is enough for most, ``simplify`` settles the rest.
+    Numbers are printed to 7 digits (``0.7071068``, and NumPy's root 3.0000000000000004 as
+    ``3``), so a numeric difference within 1e-6 is equal (the scripts' numbers are near 1)."""
+    return all(sp.expand(sp.expand_trig(d)) == 0 or round_off(d) or symbolically_equal(d, 0)
                for d in differences(a, b))
+
+
+def round_off(difference) -> bool:
+    return difference.is_number and abs(complex(difference)) < 1e-6
 
 
 def result_lines(text):
@@ -132,6 +138,12 @@ def test_round_trip_project2(project2, project2_all):
 @pytest.mark.parametrize("stem", ROUND_TRIP)
 def test_round_trip_corpus(stem):
     model = api.load(shared_script(f"{stem}.al"))
+    check_round_trip(model, transcript(model))
+
+
+@pytest.mark.parametrize("script", sorted(p.name for p in OWN_CORPUS.glob("*.al")))
+def test_round_trip_own_corpus(script):
+    model = api.load(OWN_CORPUS / script)
     check_round_trip(model, transcript(model))
 
 

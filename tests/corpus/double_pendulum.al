@@ -1,0 +1,27 @@
+% double_pendulum.al: two point masses on massless rods, the lower angle measured
+% from the upper rod; gravity points down, -N2>; second-order declarations
+NEWTONIAN N
+FRAMES UPPER, LOWER
+POINT PIVOT
+PARTICLES ELBOW, HAND
+CONSTANTS L1, L2, M1, M2, G
+MOTIONVARIABLES' QA'', QB'', WA', WB'
+WA = QA'
+WB = QB'
+SIMPROT(N, UPPER, 3, QA)
+SIMPROT(UPPER, LOWER, 3, QB)
+W_UPPER_N> = WA*N3>
+W_LOWER_UPPER> = WB*UPPER3>
+P_PIVOT_ELBOW> = -L1*UPPER2>
+P_ELBOW_HAND> = -L2*LOWER2>
+V_PIVOT_N> = 0>
+V2PTS(N, UPPER, PIVOT, ELBOW)
+V2PTS(N, LOWER, ELBOW, HAND)
+MASS ELBOW=M1, HAND=M2
+GRAVITY(-G*N2>)
+ZERO = FR() + FRSTAR()
+KANE()
+INPUT L1=1.2, L2=0.8, M1=1.5, M2=0.5, G=9.81
+INPUT QA = 90 DEG, QB = -30 DEG, WA = 0, WB = 0.5
+INPUT TFINAL=3, INTEGSTP=0.01
+CODE DYNAMICS() double_pendulum.c

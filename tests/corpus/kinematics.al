@@ -1,0 +1,33 @@
+% kinematics.al: vectors, inertia and mass functions on a rigid box and two particles;
+% every value is worked by hand in tests/test_own_corpus.py
+NEWTONIAN N
+FRAMES F
+BODIES BOX
+POINT O
+PARTICLES P1, P2
+CONSTANTS LX, LY, LZ, MB, MA, MP
+VARIABLES Q, S
+MOTIONVARIABLES U{3}
+SIMPROT(N, F, N3>, Q)
+DEGREES OFF
+SIMPROT(F, BOX, 1, PI/2)
+W_F_N> = S*N3>
+ANGVEL(F, N)
+MASS BOX = MB, P1 = MA, P2 = MP
+INERTIA BOX, LX, LY, LZ
+P_O_BOXO> = 2*F1>
+P_O_P1> = 3*F2>
+P_O_P2> = -F1>
+CENTER> = CM(O)
+SOME> = CM(O, P1, P2)
+TOTALM = MASS()
+PAIRM = MASS(P1, P2)
+IO>> = INERTIA(O, P2)
+VE> = 3*F1> + 4*F2>
+LEN = MAG(VE>)
+DIRECTION> = UNITVEC(VE>)
+PROJ = DOT(VE>, N1>)
+VN> = EXPRESS(VE>, N)
+ROT> = DT(Q*F1>, N)
+V_P1_N> = U1*F1> + U2*F2> + Q*U3*F3>
+PART> = PARTIALS(V_P1_N>, U3)
