@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import sympy as sp
 import sympy.physics.mechanics as me
-from conftest import OWN_CORPUS, SHARED_CORPUS
+from conftest import OWN_CORPUS, shared_script
 from helpers import integrate
 
 import alrun
@@ -62,7 +62,7 @@ def run_cli(tmp_path, stem, *options):
     note about the CODE statement's file is on stderr)."""
     done = subprocess.run([sys.executable, "-m", "alrun", str(OWN_CORPUS / f"{stem}.al"),
                            "--outdir", str(tmp_path), "--format", "csv", *options],
-                          capture_output=True, text=True, timeout=300)
+                          check=False, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     return done
 
@@ -82,9 +82,7 @@ def test_every_script_is_described_in_the_readme():
 
 
 def test_no_script_is_a_copy_of_one_written_by_others():
-    if not SHARED_CORPUS.is_dir():
-        pytest.skip(f"../shared/corpus is absent: nothing to compare with at {SHARED_CORPUS}")
-    theirs = {p.read_text().strip() for p in SHARED_CORPUS.rglob("*.al")}
+    theirs = {p.read_text().strip() for p in shared_script().rglob("*.al")}
     assert [p.name for p in OWN_CORPUS.glob("*.al") if p.read_text().strip() in theirs] == []
 
 
