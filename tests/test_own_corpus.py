@@ -259,6 +259,14 @@ ALGEBRA = {
     "SX": (A + B) / 2,  # X + Y = A, X - Y = B
     "SY": (A - B) / 2,
     "MS": sp.Matrix([[2, 1], [1, 2]]),  # EVALUATE([A, B; B, A], A=2, B=1)
+    "NUMS": 3,  # ABS(-2) + INT(-2.7) + ROUND(2.6): 2 - 2 + 3 (INT truncates)
+    "SIGNS": -1,  # SIGN(-5) + CEIL(1.2) + FLOOR(-1.2): -1 + 2 - 2
+    "LOGS": 36,  # LOG10(1000) + SQR(3) + FACTORIAL(4): 3 + 9 + 24
+    "DG": 2 * sp.eye(3),  # DIAGMAT(3, 2)
+    "DR": sp.Matrix([[1, 0, 0], [0, 1, 0]]),  # DIAGMAT(2, 3, 1)
+    "PICK": sp.Matrix([[1, 3], [4, 6], [7, 9]]),  # COLS(BIG, 1, 3)
+    "SPAN": sp.Matrix([[4, 5, 6], [7, 8, 9]]),  # ROWS(BIG, 2:3)
+    "NCOL": 3,  # COLS(BIG)
 }
 
 
@@ -342,6 +350,27 @@ def test_kinematics_vectors_and_mass_functions():
     # DT(Q F1>, N) = Q' F1> + Q W_F_N> x F1> = Q' F1> + Q S F2>
     assert list(in_frame(found["ROT>"], "F")) == [q.diff(t), q * s, 0]
     assert list(in_frame(found["PART>"], "F")) == [0, 0, q]  # PARTIALS(V_P1_N>, U3)
+
+
+def test_kinematics_frames_dyadics_and_loads():
+    found = echoed("kinematics")
+    q, s = me.dynamicsymbols("Q S")
+    ma, mb, lx, ly, lz = sp.symbols("MA MB LX LY LZ")
+    assert list(in_frame(found["SIDEWAYS>"], "F")) == [4, -3, 0]  # (3F1> + 4F2>) x F3>
+    # G_F's columns are F1>, F2>, F3> in G: F1> = G2>, F2> = -G1>
+    assert list(in_frame(found["VG>"], "G")) == [-4, 3, 0]
+    assert list(in_frame(found["ONES>"], "F")) == [1, 2, 3]  # VECTOR(F, [1; 2; 3])
+    assert found["SM"] == sp.Matrix([[2, 1, 0], [0, 3, 0], [0, 0, 0]])  # Fi> . D>> . Fj>
+    assert in_frame(found["UNIT>>"], "F") == sp.eye(3)  # EXPRESS(1>>, F)
+    assert in_frame(found["IP1>>"], "F") == sp.diag(9 * ma, 0, 9 * ma)  # P1 at 3 F2>
+    # BOXO at 2 F1> adds 4 MB across F1>; BOX1> = F1>, BOX2> = F3>, BOX3> = -F2>
+    assert in_frame(found["IBOX>>"], "BOX") == sp.diag(lx, ly + 4 * mb, lz + 4 * mb)
+    assert list(in_frame(found["V_BOXO_N>"], "F")) == [0, 2 * s, 0]  # S N3> x 2 F1>
+    # A2PTS: P2 at -F1> from O (at rest): ALF x r + W x (W x r) = -S' F2> + S^2 F1>
+    assert list(in_frame(found["A_P2_N>"], "F")) == [s**2, -s.diff(t), 0]
+    assert list(in_frame(found["FORCE_O_P1>"], "F")) == [q, 0, 0]  # FORCE(O/P1, Q*F1>)
+    assert list(in_frame(found["FORCE_P2>"], "N")) == [0, 5, 0]
+    assert list(in_frame(found["TORQUE_BOX>"], "N")) == [0, 0, s]
 
 
 # ------------------------------------------------------ CODE ALGEBRAIC and NONLINEAR

@@ -31,3 +31,19 @@ VN> = EXPRESS(VE>, N)
 ROT> = DT(Q*F1>, N)
 V_P1_N> = U1*F1> + U2*F2> + Q*U3*F3>
 PART> = PARTIALS(V_P1_N>, U3)
+SIDEWAYS> = CROSS(VE>, F3>)
+FRAMES G
+G_F = [0, -1, 0; 1, 0, 0; 0, 0, 1]
+VG> = EXPRESS(VE>, G)
+ONES> = VECTOR(F, [1; 2; 3])
+SPREAD>> = 2*F1>*F1> + 3*F2>*F2> + F1>*F2>
+SM = MATRIX(F, SPREAD>>)
+UNIT>> = EXPRESS(1>>, F)
+IP1>> = I_P1_O>>
+IBOX>> = EXPRESS(I_BOX_O>>, BOX)
+V_O_N> = 0>
+V_BOXO_N> = DT(P_O_BOXO>, N)
+A2PTS(N, F, O, P2)
+FORCE(O/P1, Q*F1>)
+FORCE(P2, 5*N2>)
+TORQUE_BOX> = S*N3>
