@@ -373,6 +373,21 @@ def test_kinematics_frames_dyadics_and_loads():
     assert list(in_frame(found["TORQUE_BOX>"], "N")) == [0, 0, s]
 
 
+def test_kinematics_derivatives_names_and_numbers():
+    found = echoed("kinematics")
+    q, s = me.dynamicsymbols("Q S")
+    assert found["BOTH"] == 2 * sp.Symbol("MA")  # MASS(PT1, PT2) of PARTICLES PT{2}
+    assert found["FG"] == sp.Matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]])  # G_F read back
+    # D(Q F1> + S F2>, Q, N): F1> and F2> turn with Q in N, dF1>/dQ = F2>, dF2>/dQ = -F1>,
+    # so (1 - S) F1> + Q F2>, here in N's components
+    expected = [(1 - s) * sp.cos(q) - q * sp.sin(q), (1 - s) * sp.sin(q) + q * sp.cos(q), 0]
+    assert all(zero(a - b) for a, b in zip(in_frame(found["DVQ>"], "N"), expected))
+    assert list(in_frame(found["DTF>"], "F")) == [q.diff(t), s.diff(t), 0]  # DT in F itself
+    assert found["MQ"] == sp.Matrix([[q.diff(t), 2 * s * s.diff(t)]])  # DT of a matrix
+    assert list(in_frame(found["VZ>"], "F")) == [2 * q, 0, 0]  # EXPLICIT: Z = 2*Q written out
+    assert found["TINY"] == 2500 + sp.Rational(5, 10**11)  # 0.5E-10 + 2.5E3, exactly
+
+
 # ------------------------------------------------------ CODE ALGEBRAIC and NONLINEAR
 @pytest.mark.parametrize("stem, kind, expected", [
     ("linear_system", "ALGEBRAIC", [1.0, 3.0]),  # 2X + Y = 5, X + 3Y = 10
