@@ -179,7 +179,8 @@ def expressions(ws):
     ), max_leaves=12)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_round_trip_of_random_expressions(data):
     model = scratch()
@@ -187,6 +188,16 @@ def test_round_trip_of_random_expressions(data):
     order = Ordering.of(model.workspace)
     text = AutolevPrinter(order).doprint(Tidy(order)(value))
     assert equal_values(read_expression(text, model.workspace), model.workspace.kinematic(value))
+
+
+def test_a_power_of_the_imaginary_unit_reads_back():
+    """A random example found ``I^(1/2)`` printed as ``(-1)^0.5^0.5``, which reads back
+    as ``(-1)^(0.5^0.5)``: a power of I needs its base in parentheses."""
+    model = scratch()
+    value = sp.Pow(sp.sqrt(3) * sp.I / 2, sp.Rational(1, 2))
+    text = AutolevPrinter(Ordering.of(model.workspace)).doprint(value)
+    assert "((-1)^0.5)^0.5" in text
+    assert equal_values(read_expression(text, model.workspace), value)
 
 
 # ------------------------------------------------------------ numbering rules

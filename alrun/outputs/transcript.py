@@ -130,8 +130,8 @@ class AutolevPrinter(StrPrinter):
         if exponent.is_Number and exponent < 0:
             return "1/" + self._wrap(sp.Pow(base, -exponent)) if exponent != -1 \
                 else "1/" + self._wrap(base)
-        if base.is_Pow or base.is_Mul or base.is_Add or (base.is_Number and not base.is_Integer) \
-                or (base.is_Number and base < 0):
+        if base.is_Pow or base.is_Mul or base.is_Add or base is sp.I \
+                or (base.is_Number and not base.is_Integer) or (base.is_Number and base < 0):
             shown = f"({self._print(base)})"
         else:
             shown = self._print(base)
