@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 import multiprocessing
 import os
 import sys
@@ -25,8 +26,9 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 
 from .api import Outputs, check_overrides, save
+from .backends import batch
 from .backends.numeric import Numeric, compile_model
-from .backends.simulate import resolve_inputs, run
+from .backends.simulate import Run, resolve_inputs
 from .errors import AlrunError
 from .model import TIME, Model
 
@@ -77,24 +79,76 @@ def trials(model: Model, sweeps: dict, base: dict | None = None) -> list:
     return made
 
 
-class _Worker:
-    """Runs trials of one model: simulate, then write the trial's files."""
+class Runner:
+    """Computes trials of one model: many at once where they share settings
+    (``backends/batch.py``), else one by one; compiled once, when first needed."""
 
-    def __init__(self, model: Model, numeric: Numeric | None, outputs: Outputs, script: str):
-        self.model, self.outputs, self.script = model, outputs, script
-        self.numeric = numeric or compile_model(model)
+    def __init__(self, model: Model, numeric: Numeric | None = None, arrays=None):
+        self.model, self._numeric, self._arrays = model, numeric, arrays
 
-    def __call__(self, trial: Trial) -> Done:
+    @property
+    def numeric(self) -> Numeric:
+        if self._numeric is None:
+            self._numeric = compile_model(self.model)
+        return self._numeric
+
+    @property
+    def arrays(self):
+        if self._arrays is None:
+            self._arrays = batch.array_bind(self.model) or False
+        return self._arrays
+
+    def compute(self, chunk: list) -> list:
+        """(``Run``, seconds) for each trial of ``chunk``; the first failure is raised,
+        naming its trial."""
         start = time.perf_counter()
-        try:
-            inputs = resolve_inputs(self.model, check_overrides(self.model, trial.overrides))
-            result = run(self.model, inputs, self.numeric)
+        many = []
+        for trial in chunk:
+            try:
+                many.append(resolve_inputs(self.model, check_overrides(self.model,
+                                                                       trial.overrides)))
+            except AlrunError as error:
+                raise _named(trial, error) from None
+        arrays = self.arrays if len(chunk) >= batch.BATCH_MIN else None
+        results = batch.simulate_many(self.model, many, arrays or None, self.numeric)
+        for trial, result in zip(chunk, results):
+            if isinstance(result, AlrunError):
+                raise _named(trial, result)
+        seconds = (time.perf_counter() - start) / max(len(chunk), 1)
+        return [(result, seconds) for result in results]
+
+
+def _named(trial: Trial, error: AlrunError) -> AlrunError:
+    return type(error)(f"trial {trial.describe()}: {error.message}", error.loc)
+
+
+class Writer:
+    """Writes a finished trial's files (none but the summary row with ``tables=False``)."""
+
+    def __init__(self, model: Model, outputs: Outputs, script: str, tables: bool = True):
+        self.model, self.outputs, self.script, self.tables = model, outputs, script, tables
+
+    def finish(self, trial: Trial, result: Run | None, last: list, seconds: float) -> Done:
+        files = []
+        if self.tables:
             changes = {**trial.overrides, **trial.values}
             files = save(self.model, result, self.outputs, trial.stem, self.script, changes)
-        except AlrunError as error:
-            raise type(error)(f"trial {trial.describe()}: {error.message}", error.loc) from None
-        last = dict(zip(result.names, result.rows[-1].tolist()))
-        return Done(trial, files, len(result.rows), last, time.perf_counter() - start)
+        names = [c.name for c in self.model.columns]
+        rows = len(result.rows) if result is not None else 0
+        return Done(trial, files, rows, dict(zip(names, last)), seconds)
+
+
+class _Worker:
+    """Runs chunks of trials of one model: compute, then write each trial's files."""
+
+    def __init__(self, model: Model, numeric: Numeric | None, outputs: Outputs, script: str,
+                 tables: bool = True, arrays=None):
+        self.runner = Runner(model, numeric, arrays)
+        self.writer = Writer(model, outputs, script, tables)
+
+    def __call__(self, chunk: list) -> list:
+        return [self.writer.finish(trial, result, result.rows[-1].tolist(), seconds)
+                for trial, (result, seconds) in zip(chunk, self.runner.compute(chunk))]
 
 
 _worker: _Worker | None = None  # the worker of this process, in a pool
@@ -123,39 +177,62 @@ def _context():
     return multiprocessing.get_context("fork" if fork else "spawn")
 
 
+#: The most trials one chunk integrates at once (a chunk holds all its tables).
+CHUNK_MAX = 1000
+
+
+def chunks(planned: list, parts: int) -> list:
+    """``planned`` cut into about ``parts`` chunks in order, each of at most ``CHUNK_MAX``;
+    into single trials when chunks would be too small to gain from running at once."""
+    size = min(CHUNK_MAX, math.ceil(len(planned) / max(parts, 1)))
+    if size < batch.BATCH_MIN:
+        size = 1
+    return [planned[i:i + size] for i in range(0, len(planned), size)]
+
+
 def run_trials(model: Model, planned: list, outputs: Outputs | None = None, script: str = "",
-               jobs: int | None = None, finished: Callable[[int], None] | None = None) -> list:
+               jobs: int | None = None, finished: Callable[[int], None] | None = None,
+               client=None, tables: bool = True) -> list:
     """Run ``planned`` trials on up to ``jobs`` processes; the ``Done`` list, in order.
 
     ``finished(count)`` is called as trials finish (for a progress bar).  The first
-    failing trial stops the rest and its error is raised, naming the trial.
+    failing trial stops the rest and its error is raised, naming the trial.  With a
+    ``dask.distributed`` ``client`` the trials run on its cluster instead
+    (``cluster.py``); ``tables=False`` writes no table per trial (``--summary-only``).
     """
-    jobs = min(jobs or default_jobs(), len(planned))
     outputs = outputs or Outputs()
     model = dataclasses.replace(model, workspace=None)  # the workers need only the equations
+    if client is not None:
+        from . import cluster
+
+        return cluster.run_trials(client, model, planned, outputs, script, finished, tables)
+    jobs = min(jobs or default_jobs(), len(planned))
+    parts = chunks(planned, jobs)
     if jobs <= 1:
-        worker = _Worker(model, None, outputs, script)
+        worker = _Worker(model, None, outputs, script, tables)
         results = []
-        for trial in planned:
-            results.append(worker(trial))
+        for chunk in parts:
+            results += worker(chunk)
             if finished:
                 finished(len(results))
         return results
     context = _context()
-    numeric = compile_model(model) if context.get_start_method() == "fork" else None
+    fork = context.get_start_method() == "fork"
+    numeric = compile_model(model) if fork else None
+    arrays = (batch.array_bind(model) or False) if fork and len(parts[0]) > 1 else None
     results = {}
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_start,
-                             initargs=(model, numeric, outputs, script)) as pool:
-        futures = {pool.submit(_call, trial): index for index, trial in enumerate(planned)}
+                             initargs=(model, numeric, outputs, script, tables, arrays)) as pool:
+        futures = {pool.submit(_call, chunk): index for index, chunk in enumerate(parts)}
         try:
             for future in as_completed(futures):
                 results[futures[future]] = future.result()
                 if finished:
-                    finished(len(results))
+                    finished(sum(map(len, results.values())))
         except BaseException:
             pool.shutdown(cancel_futures=True)
             raise
-    return [results[index] for index in range(len(planned))]
+    return [done for index in range(len(parts)) for done in results[index]]
 
 
 def summary(model: Model, done: Done) -> str:

@@ -10,6 +10,9 @@ once in ``bind``; and a dense solve of ``COEF * u' = RHS`` is unrolled eliminati
 small systems (LAPACK's ``dgesv`` for larger ones).  The text holds no script text but
 checked identifiers and needs only ``math``, NumPy, SciPy and alrun to run, so it can
 be cached on disk and loaded without SymPy.
+
+``generate(model, arrays=True)`` prints the same statements for NumPy arrays, a column
+per trial, for running many trials at once (``batch.py``).
 """
 
 from __future__ import annotations
@@ -27,7 +30,8 @@ from .lower import Block, Names, Solve, lower
 SMALL_SOLVE = 4
 #: Names the module uses for itself, and the shapes of its own generated names.
 RESERVED = set(dir(builtins)) | set(dir(math)) | {
-    "numpy", "bind", "rhs", "outputs", "p", "y", "t", "dq", "f", "NAME", "_solve", "_AlrunError"}
+    "numpy", "bind", "rhs", "outputs", "p", "y", "t", "dq", "f", "NAME", "_solve", "_AlrunError",
+    "_solve_arrays"}
 GENERATED = r"a\d+_\d+|b\d+|s\d+"
 
 HEADER = '''"""alrun's numeric functions for one model: generated, do not edit."""
@@ -47,6 +51,23 @@ def _solve(t, rows, b):
 
 
 '''
+#: ``_solve`` of the array variant: every column's system at once.
+ARRAY_SOLVE = '''def _solve_arrays(t, rows, b):
+    """All columns' systems at once; all nan if one is singular (the batch then runs its
+    trials one by one, and the singular one says so)."""
+    n, shape = len(rows), numpy.shape(t)
+    a, x = numpy.empty(shape + (n, n)), numpy.empty(shape + (n, 1))
+    for i, row in enumerate(rows):
+        x[..., i, 0] = b[i]
+        for j, value in enumerate(row):
+            a[..., i, j] = value
+    try:
+        return list(numpy.moveaxis(numpy.linalg.solve(a, x)[..., 0], -1, 0))
+    except numpy.linalg.LinAlgError:
+        return [numpy.full(shape, numpy.nan)] * n
+
+
+'''
 SINGULAR = 'raise _AlrunError(f"the mass matrix is singular at t = {t:g}")'
 
 
@@ -54,27 +75,34 @@ class Unprintable(Exception):
     """The model holds a function that has no plain-Python spelling."""
 
 
-def generate(model: Model) -> str:
-    """The module's source; raises ``Unprintable`` for functions Python cannot spell."""
+def generate(model: Model, arrays: bool = False) -> str:
+    """The module's source; raises ``Unprintable`` for functions Python cannot spell.
+
+    With ``arrays``, ``p`` and ``y`` are ``(count, trials)`` arrays whose rows the names
+    unpack, ``t`` is an array of the trials' times, and functions are NumPy's; a
+    singular matrix gives its column inf or nan rather than an error.
+    """
     names = Names(model, RESERVED, GENERATED)
     lowered = lower(model, names, order="none")
     parameters = [names.symbols[p] for p in model.parameters]
     states = [names.symbols[s] for s in model.states]
-    printer = PythonCodePrinter({"fully_qualified_modules": False, "strict": True})
+    printer = (NumPyPrinter if arrays else PythonCodePrinter)(
+        {"fully_qualified_modules": arrays, "strict": True})
     constant, varying = _bind_time(lowered.derivatives.steps, set(parameters))
     lines = ["def bind(p):", '    """rhs(t, y) and outputs(t, y) for the parameter values p."""']
     if parameters:
-        lines.append(f"    {_names(parameters)}, = p.tolist()")
+        lines.append(f"    {_names(parameters)}, = p{'' if arrays else '.tolist()'}")
     lines += [f"    {s} = {_print(printer, e)}" for s, e in constant]
-    lines += ["", "    def rhs(t, y):",
-              f"        {_names(states)}, = y if y.__class__ is list else y.tolist()  # floats"]
+    unpack = "y" if arrays else "y if y.__class__ is list else y.tolist()  # floats"
+    lines += ["", "    def rhs(t, y):", f"        {_names(states)}, = {unpack}"]
     lines += [f"        {s} = {_print(printer, e)}" for s, e in varying]
     dq = [_print(printer, e) for e in lowered.derivatives.values]
-    lines += _solution(printer, dq, lowered.solve)
+    lines += _solution(printer, dq, lowered.solve, arrays)
     lines += ["", *_outputs(lowered.outputs, states, parameters), "", "    return rhs, outputs", ""]
     used = sorted(printer.module_imports.get("math", ()))
     imports = f"from math import {', '.join(used)}\n" if used else ""
-    return HEADER.format(name=model.name, imports=imports) + "\n".join(lines)
+    header = HEADER.format(name=model.name, imports=imports) + (ARRAY_SOLVE if arrays else "")
+    return header + "\n".join(lines)
 
 
 def _bind_time(steps: list, parameters: set) -> tuple[list, list]:
@@ -113,7 +141,7 @@ def _print(printer, expr) -> str:
         raise Unprintable(str(error)) from None
 
 
-def _solution(printer, dq: list, solve: Solve | None) -> list:
+def _solution(printer, dq: list, solve: Solve | None, arrays: bool = False) -> list:
     """Lines that solve ``COEF * u' = RHS`` and return ``[q'..., u'...]``."""
     if solve is None:
         return [f"        return [{', '.join(dq)}]"]
@@ -121,7 +149,7 @@ def _solution(printer, dq: list, solve: Solve | None) -> list:
     unknowns = ", ".join(str(u) for u in solve.unknowns)
     if solve.values is not None:  # closed form
         lines += [f"        {s} = {_print(printer, e)}" for s, e in solve.steps]
-        if not solve.det.is_Number:
+        if not solve.det.is_Number and not arrays:
             lines += [f"        if {solve.det} == 0.0:", f"            {SINGULAR}"]
         lines += [f"        {s} = {_print(printer, e)}" for s, e in solve.values]
         return lines + [f"        return dq + [{unknowns}]"]
@@ -130,29 +158,34 @@ def _solution(printer, dq: list, solve: Solve | None) -> list:
     b = [str(r) for r in solve.rhs]
     if n > SMALL_SOLVE:
         rows = ", ".join("[" + ", ".join(coef[i * n:(i + 1) * n]) + "]" for i in range(n))
-        return lines + [f"        return dq + _solve(t, [{rows}], [{', '.join(b)}])"]
+        solver = "_solve_arrays" if arrays else "_solve"
+        return lines + [f"        return dq + {solver}(t, [{rows}], [{', '.join(b)}])"]
     lines += [f"        a{i}_{j} = {coef[i * n + j]}" for i in range(n) for j in range(n)]
     lines += [f"        b{i} = {b[i]}" for i in range(n)]
-    return lines + _elimination(n) + [
+    return lines + _elimination(n, arrays) + [
         "        return dq + [" + ", ".join(f"s{i}" for i in range(n)) + "]"]
 
 
-def _elimination(n: int) -> list:
+def _elimination(n: int, arrays: bool = False) -> list:
     """Unrolled Gaussian elimination without pivoting, then back substitution.
 
     KANE()'s mass matrices are definite, so no pivot vanishes unless the matrix is
-    singular; a zero pivot falls back to LAPACK's pivoting solve, which says so.
+    singular; a zero pivot falls back to LAPACK's pivoting solve, which says so (for
+    arrays, the column gets inf or nan).  Arrays are never updated in place: ``a -= ...``
+    would change the array that another name (a parameter's step) also holds.
     """
     lines = []
     for k in range(n):
-        lines.append(f"        if a{k}_{k} == 0.0:")
-        rows = ", ".join("[" + ", ".join(f"a{i}_{j}" for j in range(n)) + "]" for i in range(n))
-        current = ", ".join(f"b{i}" for i in range(n))  # an equivalent system
-        lines.append(f"            return dq + _solve(t, [{rows}], [{current}])")
+        if not arrays:
+            lines.append(f"        if a{k}_{k} == 0.0:")
+            rows = ", ".join("[" + ", ".join(f"a{i}_{j}" for j in range(n)) + "]"
+                             for i in range(n))
+            current = ", ".join(f"b{i}" for i in range(n))  # an equivalent system
+            lines.append(f"            return dq + _solve(t, [{rows}], [{current}])")
         for i in range(k + 1, n):
             lines.append(f"        f = a{i}_{k} / a{k}_{k}")
-            lines += [f"        a{i}_{j} -= f * a{k}_{j}" for j in range(k + 1, n)]
-            lines.append(f"        b{i} -= f * b{k}")
+            lines += [f"        a{i}_{j} = a{i}_{j} - f * a{k}_{j}" for j in range(k + 1, n)]
+            lines.append(f"        b{i} = b{i} - f * b{k}")
     for i in reversed(range(n)):
         terms = "".join(f" - a{i}_{j} * s{j}" for j in range(i + 1, n))
         lines.append(f"        s{i} = (b{i}{terms}) / a{i}_{i}")

@@ -1,0 +1,248 @@
+"""Many trials at once: ``integrate.py``'s Dormand-Prince steps on NumPy arrays.
+
+A sweep runs the same equations for many parameter values.  One by one, each RHS call
+is a few dozen float operations (~10 us for project2) and the 1,000 trials of a study
+cost 1,000 times one run.  Here the states of all trials are one array, a column per
+trial, and each operation of the generated module acts on a whole row: the cost per
+call grows far slower than the number of trials.
+
+Each column keeps its own step size, exactly as ``integrate.integrate`` chooses it (the
+same initial step, error norm, safety factor and limits, written in the same order of
+operations), so every trial takes the steps it would take alone and its table equals
+the one-by-one run's to the last digit or two of the float (NumPy's ``sin`` and
+``math.sin`` may differ in the last bit).  Columns that finish an interval early drop
+out of the next round; a column whose numbers stop being finite, or whose step becomes
+too small, is dropped and run again one by one, so that its error (or its result) is
+exactly the one-by-one run's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from ..errors import AlrunError
+from .integrate import (
+    A21,
+    A31,
+    A32,
+    A41,
+    A42,
+    A43,
+    A51,
+    A52,
+    A53,
+    A54,
+    A61,
+    A62,
+    A63,
+    A64,
+    A65,
+    B1,
+    B3,
+    B4,
+    B5,
+    B6,
+    E1,
+    E3,
+    E4,
+    E5,
+    E6,
+    E7,
+    EXPONENT,
+    MAX_FACTOR,
+    MIN_FACTOR,
+    SAFETY,
+    C,
+)
+from .simulate import Inputs, Run, run
+
+#: The fewest trials worth integrating at once: below it, one by one is faster (project2:
+#: 16 trials at once cost as much as one by one, 64 at once half, 500 a seventh).
+BATCH_MIN = 32
+#: The settings that shape the driver loop: trials that share them integrate together.
+LOOP = ("tinitial", "tfinal", "integstp", "printint", "relerr", "abserr")
+
+
+def array_bind(model):
+    """``bind`` of the model's generated module printed for arrays (``module.generate(...,
+    arrays=True)``), or None where the model has none (a function Python cannot spell)."""
+    from .module import Unprintable, generate
+    from .numeric import from_source
+
+    try:
+        return from_source(generate(model, arrays=True), []).bind
+    except Unprintable:
+        return None
+
+
+def simulate_many(model, many: list, bind: Callable, numeric) -> list:
+    """A ``Run`` (or the ``AlrunError`` it raised) for each ``Inputs`` of ``many``.
+
+    Trials that share their settings integrate together when they are ``BATCH_MIN`` or
+    more and ``bind`` is given; the rest run one by one.
+    ``bind(P)`` is the array twin of ``Numeric.bind``: parameters as rows of a
+    ``(parameters, trials)`` array in, ``rhs(t, Y)`` and ``outputs(t, Y)`` on
+    ``(states, trials)`` arrays out (``module.generate(model, arrays=True)``).
+    """
+    results: list = [None] * len(many)
+    groups: dict = {}
+    for index, inputs in enumerate(many):
+        groups.setdefault(tuple(inputs.settings[k] for k in LOOP), []).append(index)
+    names, units = [c.name for c in model.columns], [c.unit for c in model.columns]
+    for indices in groups.values():
+        if bind and len(indices) >= BATCH_MIN and many[indices[0]].settings["integstp"] > 0:
+            runs = _drive(bind, [many[i] for i in indices], numeric.factors, names, units)
+            for index, result in zip(indices, runs):
+                results[index] = result
+    return [result or _alone(model, inputs, numeric) for result, inputs in zip(results, many)]
+
+
+def _alone(model, inputs: Inputs, numeric):
+    """One trial by itself: its ``Run``, or the error that the run raised."""
+    try:
+        return run(model, inputs, numeric)
+    except AlrunError as error:
+        return error
+
+
+def _drive(bind, group: list, factors, names: list, units: list) -> list:
+    """Autolev's driver loop (``simulate.run``) over a group that shares its settings:
+    a ``Run`` per trial, None for a trial whose numbers failed (to be run alone)."""
+    s = group[0].settings
+    t0, tf, h = s["tinitial"], s["tfinal"], s["integstp"]
+    parameters = np.array([inputs.parameters for inputs in group], dtype=float).T
+    state = np.array([inputs.state for inputs in group], dtype=float).T.copy()
+    trials = state.shape[1]
+    rows, times, counter, t = [], [], 0, t0
+    with np.errstate(all="ignore"):
+        rhs, outputs = bind(parameters)
+        alive = np.isfinite(_stack(rhs(t0, state), trials)).all(axis=0)
+        while True:
+            if (tf >= t0 and t + 0.01 * h >= tf) or (tf <= t0 and t + 0.01 * h <= tf):
+                counter = -1
+            if counter <= 0.01:
+                rows.append(_stack(outputs(t, state), trials) * factors[:, None])
+                times.append(t)
+                if counter == -1:
+                    break
+                counter = s["printint"]
+            columns = np.flatnonzero(alive)
+            failed = _interval(bind, parameters, state, columns, t, t + h, s["relerr"],
+                               s["abserr"], h)
+            alive[columns[failed]] = False
+            t += h
+            counter -= 1
+    table, times = np.array(rows), np.array(times)
+    return [Run(names, units, table[:, :, j].copy(), times) if alive[j] else None
+            for j in range(trials)]
+
+
+def _stack(values: list, trials: int) -> np.ndarray:
+    """The generated functions' list (arrays, and numbers for constant entries) as one
+    ``(len(values), trials)`` array."""
+    out = np.empty((len(values), trials))
+    for row, value in zip(out, values):
+        row[...] = value
+    return out
+
+
+def _rms(values: np.ndarray) -> np.ndarray:
+    """``integrate._rms`` of each column."""
+    return np.sqrt(np.sum(values * values, axis=0) / values.shape[0])
+
+
+class _Subset:
+    """``rhs`` bound to the parameters of some columns, bound again only when the set
+    shrinks (columns never rejoin within an interval)."""
+
+    def __init__(self, bind, parameters: np.ndarray, columns: np.ndarray):
+        self.bind, self.parameters, self.columns = bind, parameters, columns
+        self.size, self.rhs = -1, None
+
+    def __call__(self, active: np.ndarray, t, y) -> np.ndarray:
+        if active.size != self.size:
+            self.size = active.size
+            self.rhs = self.bind(self.parameters[:, self.columns[active]])[0]
+        return _stack(self.rhs(t, y), active.size)
+
+
+def _interval(bind, parameters, state, columns, t0, t1, rtol, atol, max_step) -> np.ndarray:
+    """Advance ``state[:, columns]`` from ``t0`` to ``t1`` in place, each column with its
+    own steps (``integrate.integrate``); the mask of the columns that failed."""
+    count = columns.size
+    failed = np.zeros(count, dtype=bool)
+    if not count or t0 == t1:
+        return failed
+    f = _Subset(bind, parameters, columns)
+    direction = 1.0 if t1 >= t0 else -1.0
+    everyone = np.arange(count)
+    t, y = np.full(count, t0), state[:, columns]
+    derivative = f(everyone, t, y)
+    h_abs = _initial_step(f, everyone, t, y, derivative, t1, max_step, direction, rtol, atol)
+    rejected = np.zeros(count, dtype=bool)
+    active = everyone
+    while active.size:
+        ta, ha = t[active], h_abs[active]
+        min_step = 10 * np.abs(np.nextafter(ta, direction * np.inf) - ta)
+        ha = np.where(rejected[active], ha, np.minimum(np.maximum(ha, min_step), max_step))
+        small = ~(ha >= min_step)  # a nan step too
+        failed[active[small]] = True
+        active, ta, ha = active[~small], ta[~small], ha[~small]
+        if not active.size:
+            break
+        t_new = ta + ha * direction
+        t_new = np.where(direction * (t_new - t1) > 0, t1, t_new)
+        h = t_new - ta
+        ya, k1 = y[:, active], derivative[:, active]
+        k2 = f(active, ta + C[1] * h, ya + h * (A21 * k1))
+        k3 = f(active, ta + C[2] * h, ya + h * (A31 * k1 + A32 * k2))
+        k4 = f(active, ta + C[3] * h, ya + h * (A41 * k1 + A42 * k2 + A43 * k3))
+        k5 = f(active, ta + C[4] * h, ya + h * (A51 * k1 + A52 * k2 + A53 * k3 + A54 * k4))
+        k6 = f(active, ta + h, ya + h * (A61 * k1 + A62 * k2 + A63 * k3 + A64 * k4
+                                         + A65 * k5))
+        y_new = ya + h * (B1 * k1 + B3 * k3 + B4 * k4 + B5 * k5 + B6 * k6)
+        k7 = f(active, ta + h, y_new)
+        error = _rms(h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7)
+                     / (atol + np.maximum(np.abs(ya), np.abs(y_new)) * rtol))
+        _settle(active, error, t_new, np.abs(h), y_new, k7, t, y, derivative, h_abs, rejected,
+                failed)
+        active = active[~failed[active] & (direction * (t[active] - t1) < 0)]
+    state[:, columns] = y
+    return failed
+
+
+def _settle(active, error, t_new, h_abs_taken, y_new, k7, t, y, derivative, h_abs, rejected,
+            failed) -> None:
+    """Accept the steps whose error is below 1 and grow them; shrink the others, as
+    ``integrate._step`` does; a step whose error is not a number fails its column."""
+    bad = ~np.isfinite(error) | ~np.isfinite(y_new).all(axis=0)
+    failed[active[bad]] = True
+    ok = (error < 1) & ~bad
+    grow = np.where(error == 0, MAX_FACTOR,
+                    np.minimum(MAX_FACTOR, SAFETY * error ** EXPONENT))
+    grow = np.where(rejected[active], np.minimum(1.0, grow), grow)
+    accepted, again = active[ok], active[~ok & ~bad]
+    t[accepted] = t_new[ok]
+    y[:, accepted] = y_new[:, ok]
+    derivative[:, accepted] = k7[:, ok]
+    h_abs[accepted] = h_abs_taken[ok] * grow[ok]
+    rejected[accepted] = False
+    retry = ~ok & ~bad
+    h_abs[again] = h_abs_taken[retry] * np.maximum(MIN_FACTOR, SAFETY * error[retry] ** EXPONENT)
+    rejected[again] = True
+
+
+def _initial_step(f, active, t, y, derivative, t1, max_step, direction, rtol, atol):
+    """``integrate._initial_step`` for each column."""
+    interval = abs(t1 - t[0])
+    scale = atol + np.abs(y) * rtol
+    d0, d1 = _rms(y / scale), _rms(derivative / scale)
+    h0 = np.where((d0 < 1e-5) | (d1 < 1e-5), 1e-6, 0.01 * d0 / d1)
+    h0 = np.minimum(h0, interval)
+    f1 = f(active, t + h0 * direction, y + h0 * direction * derivative)
+    d2 = _rms((f1 - derivative) / scale) / h0
+    h1 = np.where((d1 <= 1e-15) & (d2 <= 1e-15), np.maximum(1e-6, h0 * 1e-3),
+                  (0.01 / np.maximum(d1, d2)) ** (1 / 5))
+    return np.minimum(np.minimum(np.minimum(100 * h0, h1), interval), max_step)

@@ -1,0 +1,79 @@
+"""Sweeps on a Dask cluster the user already runs: ``--scheduler tcp://HOST:8786``.
+
+alrun invents no scheduler.  ``run_trials`` sends the model to every worker once
+(``Client.scatter``), submits the trials in chunks to the same trial code as the local
+process pool (``sweep.compute``: many trials at once where that pays), and writes each
+chunk's tables here as its results stream back, so the folder holds exactly what a
+local sweep writes.  The workers need alrun installed (the same version) but no access
+to this machine's files.  A failing trial stops the sweep and is named; Ctrl-C (or any
+error) cancels the futures still queued or running.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+
+from . import sweep
+from .api import Outputs
+from .errors import UsageError
+from .model import Model
+
+
+def require_distributed():
+    """The ``distributed`` package, or a clear error saying how to install it."""
+    try:
+        import distributed
+    except ImportError:
+        raise UsageError("--scheduler needs Dask's distributed scheduler: "
+                         "pip install 'alrun[dask]'") from None
+    return distributed
+
+
+def connect(address: str, timeout: float = 10.0):
+    """A ``distributed.Client`` of the scheduler at ``address``, or a usage error."""
+    distributed = require_distributed()
+    try:
+        return distributed.Client(address, timeout=timeout, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as error:
+        raise UsageError(f"--scheduler {address}: cannot reach a Dask scheduler there "
+                         f"({error})") from None
+
+
+def run_trials(client, model: Model, planned: list, outputs: Outputs, script: str,
+               finished: Callable[[int], None] | None, tables: bool) -> list:
+    """``sweep.run_trials`` on the workers of ``client``: the ``Done`` list, in order."""
+    distributed = require_distributed()
+    parts = sweep.chunks(planned, sum(client.nthreads().values()))
+    shipped = client.scatter(model, broadcast=True, hash=False)
+    futures = [client.submit(_remote, shipped, chunk, tables, pure=False) for chunk in parts]
+    starts = dict(zip((f.key for f in futures), itertools.accumulate([0, *map(len, parts)])))
+    writer = sweep.Writer(model, outputs, script, tables)
+    done: dict = {}
+    try:
+        for future in distributed.as_completed(futures):
+            for index, (result, last, seconds) in enumerate(future.result(),
+                                                            starts[future.key]):
+                done[index] = writer.finish(planned[index], result, last, seconds)
+            if finished:
+                finished(len(done))
+    except BaseException:
+        client.cancel(futures)
+        raise
+    return [done[index] for index in range(len(planned))]
+
+
+_models: dict = {}  # id of a shipped model -> (the model, its trial runner), on a worker
+
+
+def _remote(model: Model, chunk: list, tables: bool) -> list:
+    """On a worker: run ``chunk``; (its ``Run`` or None, last row, seconds) per trial.
+
+    The model arrives once per worker and is compiled once: later chunks find it here.
+    """
+    if id(model) not in _models:
+        _models[id(model)] = (model, sweep.Runner(model))
+    runner = _models[id(model)][1]
+    return [(result if tables else None, result.rows[-1].tolist(), seconds)
+            for result, seconds in runner.compute(chunk)]
+

@@ -1,0 +1,128 @@
+"""Study designs for large sweeps: evenly spaced values, trials listed in a CSV file,
+and the one-row-per-trial summary that stands in for 10^5 tables.
+
+``--sweep NAME=V1,V2,...`` lists values; ``--sweep NAME=START:STOP:COUNT`` spaces COUNT
+values from START to STOP (``numpy.linspace``); ``--sweep-file FILE.csv`` gives one
+trial per row, its header naming inputs, as a Monte Carlo design drawn elsewhere would.
+Values keep the text that names the trial's files; spaced values are spelled with 12
+significant digits, and the trial runs on exactly the number its name spells.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .errors import UsageError
+from .outputs.table import write_atomic
+
+#: Significant digits of a spaced value's text: enough to keep 10^6 values apart.
+DIGITS = 12
+
+
+def values(listed: str) -> list:
+    """The value texts of one ``--sweep`` item after its ``=``: ``V1,V2,...`` or
+    ``START:STOP:COUNT``; ``ValueError`` with the reason for anything else."""
+    if ":" not in listed:
+        texts = [v.strip() for v in listed.split(",")]
+        if not all(texts):
+            raise ValueError("is not NAME=VALUE,VALUE,... or NAME=START:STOP:COUNT")
+        for text in texts:
+            _number(text)
+        return texts
+    parts = [v.strip() for v in listed.split(":")]
+    if len(parts) != 3 or not all(parts):
+        raise ValueError("is not NAME=START:STOP:COUNT")
+    start, stop = _number(parts[0]), _number(parts[1])
+    if not parts[2].isdigit() or int(parts[2]) < 1:
+        raise ValueError(f"the count {parts[2]!r} is not a whole number of at least 1")
+    return [f"{v:.{DIGITS}g}" for v in np.linspace(start, stop, int(parts[2]))]
+
+
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{text!r} is not a finite number")
+    return value
+
+
+def read_design(path) -> list:
+    """The trials of a ``--sweep-file``: one ``{name: value text}`` per row.
+
+    A bad file is a usage error naming ``FILE:LINE:COL`` (the column counted in
+    characters, from 1) and saying what is wrong.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise UsageError("no such file", file=str(path)) from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise UsageError(f"cannot read it ({getattr(error, 'strerror', None) or error})",
+                         file=str(path)) from None
+    lines = text.splitlines()
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows or not any(cell.strip() for cell in rows[0]):
+        raise UsageError("has no header row naming the inputs", file=str(path))
+    header = [cell.strip() for cell in rows[0]]
+    _check_header(path, lines[0], header)
+    design = []
+    for number, row in enumerate(rows[1:], start=2):
+        if not any(cell.strip() for cell in row):
+            continue  # a blank line
+        if len(row) != len(header):
+            raise UsageError(f"{path}:{number}: the row has {len(row)} values for the "
+                             f"{len(header)} columns of the header")
+        for column, cell in enumerate(row):
+            try:
+                _number(cell.strip())
+            except ValueError as error:
+                where = _column(lines[number - 1] if number <= len(lines) else "", row, column)
+                raise UsageError(f"{path}:{number}:{where}: {header[column]}: {error}") from None
+        design.append(dict(zip(header, (cell.strip() for cell in row))))
+    if not design:
+        raise UsageError("has a header but no trials", file=str(path))
+    return design
+
+
+def _check_header(path, line: str, header: list) -> None:
+    seen = set()
+    for column, name in enumerate(header):
+        if not name:
+            raise UsageError(f"{path}:1:{_column(line, header, column)}: a column has no name")
+        if name.lower() in seen:
+            raise UsageError(f"{path}:1:{_column(line, header, column)}: {name} is named twice")
+        seen.add(name.lower())
+
+
+def _column(line: str, cells: list, index: int) -> int:
+    """The 1-based character column where cell ``index`` of ``line`` starts."""
+    offset = 0
+    for cell in cells[:index]:
+        found = line.find(cell, offset)
+        offset = (found if found >= 0 else offset) + len(cell) + 1
+    return offset + 1
+
+
+def write_summary(path, inputs: list, outputs: list, rows: list) -> Path:
+    """The summary CSV: a header of ``trial``, the varied inputs and the outputs, then a
+    row per trial: its file stem, its values as written and its final outputs (every
+    digit, as the CSV table format)."""
+    stream = io.StringIO()
+    writer = csv.writer(stream, lineterminator="\n")
+    writer.writerow(["trial", *inputs, *outputs])
+    writer.writerows([stem, *texts, *(repr(float(x)) for x in last)]
+                     for stem, texts, last in rows)
+    path = Path(path)
+    try:
+        write_atomic(path, stream.getvalue())
+    except OSError as error:
+        raise UsageError(f"cannot write it ({error.strerror or error})", file=str(path)) from None
+    return path
