@@ -118,7 +118,7 @@ def _drive(bind, group: list, factors, names: list, units: list) -> list:
     rows, times, counter, t = [], [], 0, t0
     with np.errstate(all="ignore"):
         rhs, outputs = bind(parameters)
-        alive = np.isfinite(_stack(rhs(t0, state), trials)).all(axis=0)
+        alive = np.isfinite(_stack(rhs(np.full(trials, t0), state), trials)).all(axis=0)
         while True:
             if (tf >= t0 and t + 0.01 * h >= tf) or (tf <= t0 and t + 0.01 * h <= tf):
                 counter = -1
