@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 import time
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 
 import click
@@ -32,18 +33,20 @@ def _parse_set(ctx, param, values):
 
 
 def _parse_sweep(ctx, param, values):
-    """``NAME=v1,v2,...`` items -> {name: [value texts]}, each value a number."""
+    """``NAME=v1,v2,...`` or ``NAME=START:STOP:COUNT`` items -> {name: [value texts]}."""
+    from .design import values as listed_values
+
     sweeps = {}
     for item in values:
         name, sep, listed = item.partition("=")
-        texts = [v.strip() for v in listed.split(",")]
-        if not sep or not name.strip() or not all(texts):
+        if not sep or not name.strip():
             raise click.BadParameter(f"{item!r} is not NAME=VALUE,VALUE,...", ctx, param)
-        for text in texts:
-            try:
-                float(text)
-            except ValueError:
-                raise click.BadParameter(f"{item!r}: {text!r} is not a number", ctx, param)
+        try:
+            texts = listed_values(listed)
+        except ValueError as error:
+            reason = str(error)
+            joint = " " if reason.startswith("is not") else ": "
+            raise click.BadParameter(f"{item!r}{joint}{reason}", ctx, param) from None
         if name.strip().lower() in {n.lower() for n in sweeps}:
             raise click.BadParameter(f"{name.strip()} is swept twice", ctx, param)
         sweeps[name.strip()] = texts
@@ -90,21 +93,35 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
     return files, len(result.rows)
 
 
-def _sweep(model, overrides, sweeps, jobs, outputs, script, quiet, show_progress, strict):
-    """Every combination of the swept values: one summary line per trial on stdout."""
-    from . import api, sweep
+def _sweep(model, overrides, study, jobs, outputs, script, quiet, show_progress, strict):
+    """Every trial of the ``study`` (sweeps, sweep file, summary only, scheduler): one
+    summary line per trial on stdout, and the summary table of them all."""
+    from . import api, design, sweep
     from .backends.simulate import resolve_inputs
     from .progress import LazyBar
 
-    planned = sweep.trials(model, sweeps, overrides)
+    rows = design.read_design(study.file) if study.file else None
+    planned = sweep.trials(model, study.sweeps, overrides, rows)
     inputs = resolve_inputs(model, api.check_overrides(model, planned[0].overrides))
     _warn_missing(inputs.missing, strict)
-    with LazyBar(len(planned), "trials", enabled=show_progress) as bar:
-        done = sweep.run_trials(model, planned, outputs, script.name, jobs, bar.update)
+    client = None
+    if study.scheduler:
+        from . import cluster
+
+        client = cluster.connect(study.scheduler)
+    try:
+        with LazyBar(len(planned), "trials", enabled=show_progress) as bar:
+            done = sweep.run_trials(model, planned, outputs, script.name, jobs, bar.update,
+                                    client=client, tables=not study.summary_only)
+    finally:
+        if client is not None:
+            client.close()
+    table = design.write_summary(model, done, outputs.outdir)
     if not quiet:
-        for finished in done:
+        for finished in [] if study.summary_only else done:
             click.echo(sweep.summary(model, finished))
-    return [f for d in done for f in d.files], sum(d.rows for d in done)
+        click.echo(f"{len(done)} trial{'s' * (len(done) != 1)} -> {table}")
+    return [f for d in done for f in d.files] + [table], sum(d.rows for d in done)
 
 
 def _transcript(model, script, outdir, show: bool) -> None:
@@ -117,13 +134,41 @@ def _transcript(model, script, outdir, show: bool) -> None:
         click.echo(path.read_text(encoding="utf-8"), nl=False)
 
 
-def _emit(model, overrides, sweeps, kind, outdir) -> None:
+@dataclass
+class _Study:
+    """The sweep options: what to run, where, and what to write."""
+
+    sweeps: dict
+    file: Path | None
+    summary_only: bool
+    scheduler: str | None
+
+    @property
+    def runs(self) -> bool:
+        return bool(self.sweeps or self.file)
+
+
+def _study(sweeps, sweep_file, summary_only, scheduler, jobs) -> _Study:
+    """The sweep options, refusing those that need a sweep when there is none."""
+    from .errors import UsageError
+
+    study = _Study(sweeps, sweep_file, summary_only, scheduler)
+    for given, option in ((summary_only, "--summary-only"), (scheduler, "--scheduler")):
+        if given and not study.runs:
+            raise UsageError(f"{option} is for sweeps: give --sweep or --sweep-file too")
+    if scheduler and jobs:
+        raise UsageError("--jobs sets local processes; with --scheduler the cluster's "
+                         "workers run the trials")
+    return study
+
+
+def _emit(model, overrides, study, kind, outdir) -> None:
     """--emit: write the program, whose defaults are the overrides; no simulation."""
     from . import api
     from .backends.simulate import resolve_inputs
     from .errors import UsageError
 
-    if sweeps:
+    if study.runs:
         raise UsageError("--emit writes one program; run it once per trial instead of --sweep")
     _warn_missing(resolve_inputs(model, api.check_overrides(model, overrides)).missing)
     click.echo(f"wrote {api.write_program(model, kind, overrides, outdir)}")
@@ -149,10 +194,20 @@ def _warn_missing(names, strict: bool = False) -> None:
               help="Override an INPUT value, in the script's units (repeatable).")
 @click.option("--sweep", "sweeps", multiple=True, callback=_parse_sweep,
               metavar="NAME=V1,V2,...",
-              help="Run one trial per value (repeatable: every combination); each trial's "
+              help="Run one trial per value, or per one of COUNT values from START to STOP "
+                   "with NAME=START:STOP:COUNT (repeatable: every combination); each trial's "
                    "files are named after its values, as project2_TB-10_TC-20.1.")
+@click.option("--sweep-file", type=click.Path(dir_okay=False, path_type=Path),
+              metavar="FILE.csv", help="Run one trial per row of FILE.csv, whose header names "
+              "inputs (with --sweep: every row with every combination).")
+@click.option("--summary-only", is_flag=True,
+              help="Write only the sweep's summary table (<name>_summary.csv: a row per "
+                   "trial), not a table per trial.")
 @click.option("--jobs", "-j", type=click.IntRange(min=1),
               help="Processes for --sweep trials  [default: the number of cores]")
+@click.option("--scheduler", metavar="ADDRESS",
+              help="Run the sweep's trials on the Dask cluster whose scheduler is at ADDRESS "
+                   "(tcp://HOST:8786; needs pip install 'alrun[dask]').")
 # The names of formats.FORMATS, spelled out so that --help need not import NumPy (a test
 # keeps the two equal).
 @click.option("--format", "table_format", default="autolev", show_default=True,
@@ -175,8 +230,8 @@ def _warn_missing(names, strict: bool = False) -> None:
 @click.option("--no-cache", is_flag=True,
               help="Derive the model afresh and do not store it (see ALRUN_CACHE_DIR).")
 @click.version_option(__version__, prog_name="alrun")
-def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, quiet, show_transcript,
-         emit, strict, debug, no_cache):
+def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, scheduler, table_format,
+         plot, outdir, quiet, show_transcript, emit, strict, debug, no_cache):
     """Run the Autolev script SCRIPT and write its output table.
 
     \b
@@ -184,6 +239,7 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
       alrun examples/project2.al --tfinal 0.5
       alrun examples/project2.al --set TB=-10 --set TC=-20 --outdir trials
       alrun examples/project2.al --tfinal 0.5 --sweep TB=-10,-20 --sweep TC=-10,-20 --plot
+      alrun examples/project2.al --sweep TB=-20:0:40 --sweep TC=-20:0:25 --summary-only
       alrun examples/project2.al --format csv --quiet
       alrun examples/project2.al --emit py
 
@@ -213,8 +269,9 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
             return
         if tfinal is not None:
             overrides = {**overrides, "TFINAL": tfinal}
+        study = _study(sweeps, sweep_file, summary_only, scheduler, jobs)
         if emit is not None:
-            _emit(model, overrides, sweeps, emit, outdir)
+            _emit(model, overrides, study, emit, outdir)
             return
         if plot:
             from .outputs.plot import require_matplotlib
@@ -225,8 +282,8 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
         derived = time.perf_counter()
         outputs = api.Outputs(outdir, table_format.lower(), plot)
         show_progress = not quiet and sys.stdout.isatty()
-        if sweeps:
-            files, rows = _sweep(model, overrides, sweeps, jobs, outputs, script, quiet,
+        if study.runs:
+            files, rows = _sweep(model, overrides, study, jobs, outputs, script, quiet,
                                  show_progress, strict)
         else:
             files, rows = _single(model, numeric, overrides, outputs, script, quiet,

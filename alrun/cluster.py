@@ -52,9 +52,8 @@ def run_trials(client, model: Model, planned: list, outputs: Outputs, script: st
     done: dict = {}
     try:
         for future in distributed.as_completed(futures):
-            for index, (result, last, seconds) in enumerate(future.result(),
-                                                            starts[future.key]):
-                done[index] = writer.finish(planned[index], result, last, seconds)
+            for index, answer in enumerate(future.result(), starts[future.key]):
+                done[index] = writer.finish(planned[index], *answer)
             if finished:
                 finished(len(done))
     except BaseException:
@@ -67,13 +66,13 @@ _models: dict = {}  # id of a shipped model -> (the model, its trial runner), on
 
 
 def _remote(model: Model, chunk: list, tables: bool) -> list:
-    """On a worker: run ``chunk``; (its ``Run`` or None, last row, seconds) per trial.
+    """On a worker: run ``chunk``; (its ``Run`` or None, last row, rows, seconds) a trial.
 
     The model arrives once per worker and is compiled once: later chunks find it here.
     """
     if id(model) not in _models:
         _models[id(model)] = (model, sweep.Runner(model))
     runner = _models[id(model)][1]
-    return [(result if tables else None, result.rows[-1].tolist(), seconds)
+    return [(result if tables else None, result.rows[-1].tolist(), len(result.rows), seconds)
             for result, seconds in runner.compute(chunk)]
 

@@ -68,38 +68,37 @@ def read_design(path) -> list:
         raise UsageError(f"cannot read it ({getattr(error, 'strerror', None) or error})",
                          file=str(path)) from None
     lines = text.splitlines()
-    rows = list(csv.reader(io.StringIO(text)))
-    if not rows or not any(cell.strip() for cell in rows[0]):
+    reader = csv.reader(io.StringIO(text))
+    header = [cell.strip() for cell in next(reader, [])]
+    if not any(header):
         raise UsageError("has no header row naming the inputs", file=str(path))
-    header = [cell.strip() for cell in rows[0]]
-    _check_header(path, lines[0], header)
-    design = []
-    for number, row in enumerate(rows[1:], start=2):
-        if not any(cell.strip() for cell in row):
+    for column, name in enumerate(header):
+        problem = ("a column has no name" if not name else f"{name} is named twice"
+                   if name.lower() in {n.lower() for n in header[:column]} else None)
+        if problem:
+            raise UsageError(f"{path}:1:{_column(lines[0], header, column)}: {problem}")
+    design, seen = [], {}
+    for row in reader:
+        line = reader.line_num
+        texts = tuple(cell.strip() for cell in row)
+        if not any(texts):
             continue  # a blank line
-        if len(row) != len(header):
-            raise UsageError(f"{path}:{number}: the row has {len(row)} values for the "
+        if len(texts) != len(header):
+            raise UsageError(f"{path}:{line}: the row has {len(texts)} values for the "
                              f"{len(header)} columns of the header")
-        for column, cell in enumerate(row):
+        for column, cell in enumerate(texts):
             try:
-                _number(cell.strip())
+                _number(cell)
             except ValueError as error:
-                where = _column(lines[number - 1] if number <= len(lines) else "", row, column)
-                raise UsageError(f"{path}:{number}:{where}: {header[column]}: {error}") from None
-        design.append(dict(zip(header, (cell.strip() for cell in row))))
+                where = f"{path}:{line}:{_column(lines[line - 1], row, column)}"
+                raise UsageError(f"{where}: {header[column]}: {error}") from None
+        if texts in seen:
+            raise UsageError(f"{path}:{line}: the same trial as line {seen[texts]}")
+        seen[texts] = line
+        design.append(dict(zip(header, texts)))
     if not design:
         raise UsageError("has a header but no trials", file=str(path))
     return design
-
-
-def _check_header(path, line: str, header: list) -> None:
-    seen = set()
-    for column, name in enumerate(header):
-        if not name:
-            raise UsageError(f"{path}:1:{_column(line, header, column)}: a column has no name")
-        if name.lower() in seen:
-            raise UsageError(f"{path}:1:{_column(line, header, column)}: {name} is named twice")
-        seen.add(name.lower())
 
 
 def _column(line: str, cells: list, index: int) -> int:
@@ -111,16 +110,19 @@ def _column(line: str, cells: list, index: int) -> int:
     return offset + 1
 
 
-def write_summary(path, inputs: list, outputs: list, rows: list) -> Path:
-    """The summary CSV: a header of ``trial``, the varied inputs and the outputs, then a
-    row per trial: its file stem, its values as written and its final outputs (every
-    digit, as the CSV table format)."""
+def write_summary(model, done: list, outdir) -> Path:
+    """``<name>_summary.csv``: a header of ``trial``, the varied inputs and the output
+    columns, then a row per finished trial (``sweep.Done``): its file stem, its values
+    as written and its outputs at the final time (every digit, as the CSV tables)."""
+    varied = list(done[0].trial.values) if done else []
+    names = [c.name for c in model.columns]
     stream = io.StringIO()
     writer = csv.writer(stream, lineterminator="\n")
-    writer.writerow(["trial", *inputs, *outputs])
-    writer.writerows([stem, *texts, *(repr(float(x)) for x in last)]
-                     for stem, texts, last in rows)
-    path = Path(path)
+    writer.writerow(["trial", *varied, *names])
+    writer.writerows([d.trial.stem, *d.trial.values.values(),
+                      *(repr(float(d.last[n])) for n in names)] for d in done)
+    Path(outdir).mkdir(parents=True, exist_ok=True)
+    path = Path(outdir) / f"{model.name}_summary.csv"
     try:
         write_atomic(path, stream.getvalue())
     except OSError as error:

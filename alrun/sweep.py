@@ -29,7 +29,7 @@ from .api import Outputs, check_overrides, save
 from .backends import batch
 from .backends.numeric import Numeric, compile_model
 from .backends.simulate import Run, resolve_inputs
-from .errors import AlrunError
+from .errors import AlrunError, UsageError
 from .model import TIME, Model
 
 
@@ -60,20 +60,34 @@ def _text(value) -> str:
     return value.strip() if isinstance(value, str) else f"{value:g}"
 
 
-def trials(model: Model, sweeps: dict, base: dict | None = None) -> list:
+def trials(model: Model, sweeps: dict, base: dict | None = None,
+           rows: list | None = None) -> list:
     """The cartesian product of ``sweeps`` (name -> values), in the order given.
 
     Values may be numbers or their text; the text, as written, names the files.
     ``base`` (name -> number, e.g. the --set values) applies to every trial, and a swept
-    name overrides it.  Unknown names are a usage error.
+    name overrides it.  ``rows`` (``--sweep-file``: one {name: value} per trial) are
+    each combined with every combination.  Unknown names, and two trials that would
+    write the same files, are usage errors.
     """
     base = dict(base or {})
     check_overrides(model, base)
     check_overrides(model, dict.fromkeys(sweeps, 0.0), option="--sweep")
-    made = []
-    for combination in itertools.product(*([_text(v) for v in vs] for vs in sweeps.values())):
-        values = dict(zip(sweeps, combination))
+    rows = rows or [{}]
+    check_overrides(model, dict.fromkeys(rows[0], 0.0), option="--sweep-file column")
+    both = sorted({n.lower() for n in rows[0]} & {n.lower() for n in sweeps})
+    if both:
+        raise UsageError(f"--sweep {both[0]}: it is also a column of the --sweep-file")
+    made, seen = [], {}
+    for row, combination in itertools.product(
+            rows, itertools.product(*([_text(v) for v in vs] for vs in sweeps.values()))):
+        values = {**{name: _text(value) for name, value in row.items()},
+                  **dict(zip(sweeps, combination))}
         stem = model.name + "".join(f"_{name}{value}" for name, value in values.items())
+        if stem in seen:
+            raise UsageError(f"trials {seen[stem] + 1} and {len(made) + 1} are the same "
+                             f"({Trial(stem, values, {}).describe()})")
+        seen[stem] = len(made)
         numbers = {name: float(value) for name, value in values.items()}
         made.append(Trial(stem, values, {**base, **numbers}))
     return made
@@ -128,13 +142,14 @@ class Writer:
     def __init__(self, model: Model, outputs: Outputs, script: str, tables: bool = True):
         self.model, self.outputs, self.script, self.tables = model, outputs, script, tables
 
-    def finish(self, trial: Trial, result: Run | None, last: list, seconds: float) -> Done:
+    def finish(self, trial: Trial, result: Run | None, last: list, rows: int,
+               seconds: float) -> Done:
+        """The trial's ``Done``; ``result`` (its table) is needed only with ``tables``."""
         files = []
         if self.tables:
             changes = {**trial.overrides, **trial.values}
             files = save(self.model, result, self.outputs, trial.stem, self.script, changes)
         names = [c.name for c in self.model.columns]
-        rows = len(result.rows) if result is not None else 0
         return Done(trial, files, rows, dict(zip(names, last)), seconds)
 
 
@@ -147,7 +162,8 @@ class _Worker:
         self.writer = Writer(model, outputs, script, tables)
 
     def __call__(self, chunk: list) -> list:
-        return [self.writer.finish(trial, result, result.rows[-1].tolist(), seconds)
+        return [self.writer.finish(trial, result, result.rows[-1].tolist(), len(result.rows),
+                                   seconds)
                 for trial, (result, seconds) in zip(chunk, self.runner.compute(chunk))]
 
 

@@ -25,7 +25,7 @@ def test_table7_trials_from_one_command(tmp_path):
                                        "--sweep", "TC=-10,-20", "--outdir", str(tmp_path)])
     assert result.exit_code == 0, result.output
     files = sorted(p.name for p in tmp_path.iterdir())
-    assert files == sorted([f"{s}.1" for s in STEMS] + ["project2.all"])
+    assert files == sorted([f"{s}.1" for s in STEMS] + ["project2.all", "project2_summary.csv"])
     for stem in STEMS:
         names, units, rows = read_table(tmp_path / f"{stem}.1")
         g_names, g_units, g_rows = read_table(GOLDEN / f"{stem}.1")
@@ -34,9 +34,10 @@ def test_table7_trials_from_one_command(tmp_path):
     lines = result.stdout.splitlines()
     assert lines[1] == (f"TB=-10 TC=-20: 6 rows -> {tmp_path / STEMS[1]}.1; at t = 0.5: "
                         "q1 = 0.454561, q2 = 230.178")
-    assert [line.split(":")[0] for line in lines] == [
+    assert [line.split(":")[0] for line in lines[:4]] == [
         "TB=-10 TC=-10", "TB=-10 TC=-20", "TB=-20 TC=-10", "TB=-20 TC=-20"]
-    assert "alrun: 24 rows, 4 files" in result.stderr
+    assert lines[4:] == [f"4 trials -> {tmp_path / 'project2_summary.csv'}"]
+    assert "alrun: 24 rows, 5 files" in result.stderr
 
 
 def test_trials_are_the_cartesian_product(project2):
