@@ -2,7 +2,7 @@
 
 alrun invents no scheduler.  ``run_trials`` sends the model to every worker once
 (``Client.scatter``), submits the trials in chunks to the same trial code as the local
-process pool (``sweep.compute``: many trials at once where that pays), and writes each
+process pool (``sweep.Runner``: many trials at once where that pays), and writes each
 chunk's tables here as its results stream back, so the folder holds exactly what a
 local sweep writes.  The workers need alrun installed (the same version) but no access
 to this machine's files.  A failing trial stops the sweep and is named; Ctrl-C (or any
@@ -51,7 +51,7 @@ def run_trials(client, model: Model, planned: list, outputs: Outputs, script: st
     writer = sweep.Writer(model, outputs, script, tables)
     done: dict = {}
     try:
-        for future in distributed.as_completed(futures):
+        for future in distributed.as_completed(futures, loop=client.loop):
             for index, answer in enumerate(future.result(), starts[future.key]):
                 done[index] = writer.finish(planned[index], *answer)
             if finished:
@@ -62,7 +62,10 @@ def run_trials(client, model: Model, planned: list, outputs: Outputs, script: st
     return [done[index] for index in range(len(planned))]
 
 
-_models: dict = {}  # id of a shipped model -> (the model, its trial runner), on a worker
+#: On a worker: id of a shipped model -> (the model, its trial runner), the latest few.
+#: Holding the model keeps its id from being reused while its entry is here.
+_models: dict = {}
+MODELS_KEPT = 4
 
 
 def _remote(model: Model, chunk: list, tables: bool) -> list:
@@ -71,6 +74,8 @@ def _remote(model: Model, chunk: list, tables: bool) -> list:
     The model arrives once per worker and is compiled once: later chunks find it here.
     """
     if id(model) not in _models:
+        while len(_models) >= MODELS_KEPT:
+            del _models[next(iter(_models))]
         _models[id(model)] = (model, sweep.Runner(model))
     runner = _models[id(model)][1]
     return [(result if tables else None, result.rows[-1].tolist(), len(result.rows), seconds)

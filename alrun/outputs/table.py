@@ -32,12 +32,15 @@ CELL_FORMAT = " %- 14.6E"
 
 
 def format_row(values) -> str:
-    return "".join(CELL_FORMAT % v for v in values) + "\n"
+    """One row, by a single ``%`` of the whole row's format: a sweep writes 161,000 rows
+    for 1,000 trials, and this takes about half the time of formatting cell by cell."""
+    values = tuple(values)
+    return (CELL_FORMAT * len(values)) % values + "\n"
 
 
 def format_table(filename: str, names: list, units: list, rows) -> str:
     """The whole ``.1`` file as Autolev wrote it."""
-    body = "".join(format_row(r) for r in rows)
+    body = "".join(map(format_row, np.asarray(rows, dtype=float).tolist()))
     return f"% FILE: {filename}\n%\n{heading(names, units)}{body}"
 
 
