@@ -16,7 +16,7 @@ from collections.abc import Callable
 
 from . import sweep
 from .api import Outputs
-from .errors import UsageError
+from .errors import AlrunError, UsageError
 from .model import Model
 
 
@@ -47,12 +47,18 @@ def run_trials(client, model: Model, planned: list, outputs: Outputs, script: st
     parts = sweep.chunks(planned, sum(client.nthreads().values()))
     shipped = client.scatter(model, broadcast=True, hash=False)
     futures = [client.submit(_remote, shipped, chunk, tables, pure=False) for chunk in parts]
-    starts = dict(zip((f.key for f in futures), itertools.accumulate([0, *map(len, parts)])))
+    starts = itertools.accumulate([0, *map(len, parts)])
+    placed = {f.key: (start, chunk) for f, start, chunk in zip(futures, starts, parts)}
     writer = sweep.Writer(model, outputs, script, tables)
     done: dict = {}
     try:
         for future in distributed.as_completed(futures, loop=client.loop):
-            for index, answer in enumerate(future.result(), starts[future.key]):
+            start, chunk = placed[future.key]
+            try:
+                answers = future.result()
+            except distributed.KilledWorker:
+                raise lost(chunk) from None
+            for index, answer in enumerate(answers, start):
                 done[index] = writer.finish(planned[index], *answer)
             if finished:
                 finished(len(done))
@@ -60,6 +66,14 @@ def run_trials(client, model: Model, planned: list, outputs: Outputs, script: st
         client.cancel(futures)
         raise
     return [done[index] for index in range(len(planned))]
+
+
+def lost(chunk: list) -> AlrunError:
+    """The error for a chunk whose workers died running it (Dask gave up retrying it),
+    naming its trials as a failing trial is named."""
+    others = f" (and the {len(chunk) - 1} after it in its chunk)" if len(chunk) > 1 else ""
+    return AlrunError(f"trial {chunk[0].describe()}{others}: the Dask workers running it "
+                      "died (out of memory, or killed)")
 
 
 #: On a worker: id of a shipped model -> (the model, its trial runner), the latest few.

@@ -142,3 +142,17 @@ def test_a_batched_sweep_writes_the_golden_tables(tmp_path, project2, jobs):
         np.testing.assert_allclose(read_table(finished.files[0])[2], golden[2], rtol=1e-5,
                                    atol=1e-6)
         assert finished.last["q2"] == pytest.approx(golden[2][-1, 2], rel=1e-5)
+
+
+def test_long_runs_batch_fewer_trials_at_once(project2, monkeypatch):
+    """A batch holds every trial's table: CELLS_MAX bounds its memory."""
+    monkeypatch.setattr(batch, "CELLS_MAX", 7 * 7 * 40)  # 40 trials of 7 rows, 7 columns
+    sizes = []
+    drive = batch._drive
+    monkeypatch.setattr(batch, "_drive", lambda bind, group, *rest: sizes.append(len(group))
+                        or drive(bind, group, *rest))
+    overrides = [{**TABLE7, "TB": tb} for tb in np.linspace(-10, -20, 100)]
+    many = many_inputs(project2, overrides)
+    runs = batch.simulate_many(project2, many, batch.array_bind(project2), compile_model(project2))
+    assert sizes == [40, 40, 20]
+    assert_same_as_alone(project2, many[::20], runs[::20])

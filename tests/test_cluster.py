@@ -150,3 +150,12 @@ def test_cluster_options_need_a_sweep(args, message):
     result = CliRunner().invoke(main, [str(PROJECT2), *args])
     assert result.exit_code == 2
     assert message in result.stderr
+
+
+def test_a_chunk_whose_workers_died_is_named_by_its_trials(project2):
+    planned = sweep.trials(project2, {"TB": ["-1", "-2", "-3"]})
+    assert cluster.lost(planned).message == (
+        "trial TB=-1 (and the 2 after it in its chunk): the Dask workers running it died "
+        "(out of memory, or killed)")
+    assert cluster.lost(planned[2:]).message == (
+        "trial TB=-3: the Dask workers running it died (out of memory, or killed)")

@@ -61,6 +61,8 @@ from .simulate import Inputs, Run, run
 #: The fewest trials worth integrating at once: below it, one by one is faster (project2:
 #: 16 trials at once cost as much as one by one, 64 at once half, 500 a seventh).
 BATCH_MIN = 32
+#: The most table cells one batch holds (8 bytes each): long runs batch fewer trials.
+CELLS_MAX = 50_000_000
 #: The settings that shape the driver loop: trials that share them integrate together.
 LOOP = ("tinitial", "tfinal", "integstp", "printint", "relerr", "abserr")
 
@@ -92,11 +94,22 @@ def simulate_many(model, many: list, bind: Callable, numeric) -> list:
         groups.setdefault(tuple(inputs.settings[k] for k in LOOP), []).append(index)
     names, units = [c.name for c in model.columns], [c.unit for c in model.columns]
     for indices in groups.values():
-        if bind and len(indices) >= BATCH_MIN and many[indices[0]].settings["integstp"] > 0:
-            runs = _drive(bind, [many[i] for i in indices], numeric.factors, names, units)
-            for index, result in zip(indices, runs):
+        settings = many[indices[0]].settings
+        if not bind or len(indices) < BATCH_MIN or settings["integstp"] <= 0:
+            continue
+        size = max(BATCH_MIN, CELLS_MAX // (_rows(settings) * len(names)))
+        for start in range(0, len(indices), size):
+            part = indices[start:start + size]
+            runs = _drive(bind, [many[i] for i in part], numeric.factors, names, units)
+            for index, result in zip(part, runs):
                 results[index] = result
     return [result or _alone(model, inputs, numeric) for result, inputs in zip(results, many)]
+
+
+def _rows(settings: dict) -> int:
+    """About how many rows the driver loop prints with these settings."""
+    steps = abs(settings["tfinal"] - settings["tinitial"]) / settings["integstp"]
+    return int(steps / max(settings["printint"], 1)) + 2
 
 
 def _alone(model, inputs: Inputs, numeric):
