@@ -10,6 +10,12 @@ pickle, so where the platform forks (Linux) the workers inherit the parent's com
 functions; elsewhere each worker receives the model (SymPy objects pickle) and compiles
 it once.  Measured on the four Table 7 trials with 2 workers: 0.09 s with fork, 2.9 s
 with spawn (each worker imports SymPy and SciPy and compiles again); serially 0.1 s.
+
+The trials go to the workers in chunks, one per worker (``chunks``), and a chunk's
+trials that share their settings integrate at once (``backends/batch.py``): a
+1,000-trial study of project2 takes 1.5 CPU seconds where one by one takes 15-35.
+``Runner`` computes a chunk and ``Writer`` writes its files, so that a Dask cluster
+(``cluster.py``) runs the same trial code and writes here.
 """
 
 from __future__ import annotations

@@ -1,19 +1,21 @@
 """Many trials at once: ``integrate.py``'s Dormand-Prince steps on NumPy arrays.
 
-A sweep runs the same equations for many parameter values.  One by one, each RHS call
-is a few dozen float operations (~10 us for project2) and the 1,000 trials of a study
-cost 1,000 times one run.  Here the states of all trials are one array, a column per
-trial, and each operation of the generated module acts on a whole row: the cost per
-call grows far slower than the number of trials.
+A sweep runs the same equations for many parameter values.  One by one, a 16 s run of
+project2 makes some 10^4 RHS calls of ~1.5 us each plus the integrator's own work on
+lists, and 1,000 trials cost 1,000 times that.  Here the states of a batch of trials are
+one array, a column per trial, and each operation of the generated module (printed for
+arrays: ``module.generate(model, arrays=True)``) acts on a whole row, so the cost per
+call grows far slower than the number of trials (project2: 1,000 trials at once cost
+about a tenth of one by one).
 
 Each column keeps its own step size, exactly as ``integrate.integrate`` chooses it (the
 same initial step, error norm, safety factor and limits, written in the same order of
-operations), so every trial takes the steps it would take alone and its table equals
-the one-by-one run's to the last digit or two of the float (NumPy's ``sin`` and
-``math.sin`` may differ in the last bit).  Columns that finish an interval early drop
-out of the next round; a column whose numbers stop being finite, or whose step becomes
-too small, is dropped and run again one by one, so that its error (or its result) is
-exactly the one-by-one run's.
+operations), so every trial takes the steps it would take alone; its numbers differ
+only where NumPy's ``sin`` and ``math.sin`` differ in the last bit, which a long chaotic
+run amplifies (about 1e-9 relative after 0.5 s, up to 2e-6 after 16 s).  Columns that
+finish an interval early drop out of the next round; a column whose numbers stop being
+finite, or whose step becomes too small, is dropped and run again one by one, so that
+its error (or its result) is exactly the one-by-one run's.
 """
 
 from __future__ import annotations
