@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 import time
 import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -93,29 +94,43 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
     return files, len(result.rows)
 
 
-def _sweep(model, overrides, study, jobs, outputs, script, quiet, show_progress, strict):
-    """Every trial of the ``study`` (sweeps, sweep file, summary only, scheduler): one
-    summary line per trial on stdout, and the summary table of them all."""
+def _plan(model, overrides, study, strict) -> list:
+    """The study's trials (sweeps, sweep file), warning about inputs that default to 0.0:
+    every usage error before any file is written."""
     from . import api, design, sweep
     from .backends.simulate import resolve_inputs
-    from .progress import LazyBar
 
     rows = design.read_design(study.file) if study.file else None
     planned = sweep.trials(model, study.sweeps, overrides, rows)
     inputs = resolve_inputs(model, api.check_overrides(model, planned[0].overrides))
     _warn_missing(inputs.missing, strict)
-    client = None
-    if study.scheduler:
-        from . import cluster
+    return planned
 
-        client = cluster.connect(study.scheduler)
+
+@contextmanager
+def _scheduler(address: str | None):
+    """A Dask client of the scheduler at ``address`` (None without one), closed after."""
+    if address is None:
+        yield None
+        return
+    from . import cluster
+
+    client = cluster.connect(address)
     try:
-        with LazyBar(len(planned), "trials", enabled=show_progress) as bar:
-            done = sweep.run_trials(model, planned, outputs, script.name, jobs, bar.update,
-                                    client=client, tables=not study.summary_only)
+        yield client
     finally:
-        if client is not None:
-            client.close()
+        client.close()
+
+
+def _sweep(model, planned, study, client, jobs, outputs, script, quiet, show_progress):
+    """Every planned trial, here or on the cluster of ``client``: one summary line per
+    trial on stdout, and the summary table of them all."""
+    from . import design, sweep
+    from .progress import LazyBar
+
+    with LazyBar(len(planned), "trials", enabled=show_progress) as bar:
+        done = sweep.run_trials(model, planned, outputs, script.name, jobs, bar.update,
+                                client=client, tables=not study.summary_only)
     table = design.write_summary(model, done, outputs.outdir)
     if not quiet:
         for finished in [] if study.summary_only else done:
@@ -278,16 +293,18 @@ def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, sche
 
             require_matplotlib()
         api.check_overrides(model, overrides)  # usage errors before any file is written
-        _transcript(model, script, outdir, show_transcript)
-        derived = time.perf_counter()
-        outputs = api.Outputs(outdir, table_format.lower(), plot)
-        show_progress = not quiet and sys.stdout.isatty()
-        if study.runs:
-            files, rows = _sweep(model, overrides, study, jobs, outputs, script, quiet,
-                                 show_progress, strict)
-        else:
-            files, rows = _single(model, numeric, overrides, outputs, script, quiet,
-                                  show_progress, strict)
+        planned = _plan(model, overrides, study, strict) if study.runs else None
+        with _scheduler(study.scheduler) as client:
+            _transcript(model, script, outdir, show_transcript)
+            derived = time.perf_counter()
+            outputs = api.Outputs(outdir, table_format.lower(), plot)
+            show_progress = not quiet and sys.stdout.isatty()
+            if planned:
+                files, rows = _sweep(model, planned, study, client, jobs, outputs, script,
+                                     quiet, show_progress)
+            else:
+                files, rows = _single(model, numeric, overrides, outputs, script, quiet,
+                                      show_progress, strict)
         if not quiet:
             click.echo(f"alrun: {rows} rows, {_files_note(files)}; derived in "
                        f"{derived - started:.1f} s, ran in {time.perf_counter() - derived:.1f} s",

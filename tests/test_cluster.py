@@ -122,21 +122,28 @@ def test_ctrl_c_cancels_the_queued_trials(tmp_path, project2, client):
     assert len(list(tmp_path.glob("*.1"))) == 1  # only the first finished trial's table
 
 
-def test_without_distributed_the_error_says_what_to_install(monkeypatch):
+def test_without_distributed_the_error_says_what_to_install(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)
     with pytest.raises(UsageError, match=r"pip install 'alrun\[dask\]'"):
         cluster.require_distributed()
-    result = CliRunner().invoke(main, [str(PROJECT2), "--sweep", "TB=1,2",
-                                       "--scheduler", "tcp://127.0.0.1:8786"])
+    result = CliRunner().invoke(main, [str(PROJECT2), "--sweep", "TB=1,2", "--outdir",
+                                       str(tmp_path / "out"), "--scheduler",
+                                       "tcp://127.0.0.1:8786"])
     assert result.exit_code == 2
     assert "--scheduler needs Dask's distributed scheduler: pip install 'alrun[dask]'" in (
         result.stderr)
+    assert not (tmp_path / "out").exists()  # nothing written
 
 
 def test_an_unreachable_scheduler_is_a_usage_error(tmp_path):
     with pytest.raises(UsageError, match="^--scheduler tcp://127.0.0.1:9: cannot reach a Dask "
                                          "scheduler there"):
         cluster.connect("tcp://127.0.0.1:9", timeout=1)
+    result = CliRunner().invoke(main, [str(PROJECT2), "--sweep", "TB=1,2", "--outdir",
+                                       str(tmp_path / "out"), "--scheduler", "tcp://127.0.0.1:9"])
+    assert result.exit_code == 2
+    assert "cannot reach a Dask scheduler there" in result.stderr
+    assert not (tmp_path / "out").exists()
 
 
 @pytest.mark.parametrize("args, message", [

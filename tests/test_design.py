@@ -123,6 +123,7 @@ def test_bad_sweep_file_from_the_command_line_exits_2_and_writes_nothing(tmp_pat
                                        str(tmp_path / "out")])
     assert result.exit_code == 2
     assert "--sweep-file column TX: the script has no input named TX" in result.stderr
+    assert not (tmp_path / "out").exists()  # nothing written
     missing = CliRunner().invoke(main, [str(PROJECT2), "--sweep-file", str(tmp_path / "no.csv")])
     assert missing.exit_code == 2
     assert f"{tmp_path / 'no.csv'}: error: no such file" in missing.stderr
