@@ -73,6 +73,41 @@ def batch_difference(model, sample, runs) -> float:
                for (b, _), a in zip(batched, runs))
 
 
+def array_rhs(model, columns: int = 1000) -> tuple:
+    """us per call of the RHS on ``columns`` trials at once: the module printed for arrays
+    (what the batch uses), and ``lambdify`` (NumPy, cse) with a stacked ``numpy.linalg``
+    solve, the other way to evaluate the lowered equations on arrays."""
+    import timeit
+
+    import sympy as sp
+
+    from alrun.backends import batch
+    from alrun.backends.lower import positional
+    from alrun.backends.simulate import resolve_inputs
+
+    inputs = resolve_inputs(model)
+    p = np.tile(inputs.parameters[:, None], (1, columns))
+    y = np.random.default_rng(0).uniform(-1, 1, (len(inputs.state), columns))
+    t = np.zeros(columns)
+    rhs = batch.array_bind(model)(p)[0]
+    mapping, ts, ys, ps = positional(model)
+    n = len(model.speeds)
+
+    def function(exprs):
+        return sp.lambdify((ts, ys, ps), [sp.S(e).xreplace(mapping) for e in exprs], "numpy",
+                           cse=True)
+
+    kin, coef, force = (function(e) for e in (model.kindiffs, model.mass_matrix, model.forcing))
+
+    def lambdified():
+        a = np.stack(np.broadcast_arrays(*coef(t, y, p)), -1).reshape(columns, n, n)
+        b = np.stack(np.broadcast_arrays(*force(t, y, p)), -1)[..., None]
+        return kin(t, y, p), np.linalg.solve(a, b)
+
+    return tuple(timeit.timeit(f, number=200) / 200 * 1e6 for f in (lambda: rhs(t, y),
+                                                                       lambdified))
+
+
 def table7_ways(model) -> list:
     planned = sweep.trials(model, {"TB": [-10, -20], "TC": [-10, -20]}, TABLE7)
     rows = []
@@ -103,7 +138,10 @@ def main(argv=None):
           f"{len(planned)} trials); 1,000 would take {per_trial * len(planned):.1f} s",
           flush=True)
     print(f"batched tables vs one by one: largest relative difference "
-          f"{batch_difference(model, sample, runs):.1e}\n", flush=True)
+          f"{batch_difference(model, sample, runs):.1e}", flush=True)
+    printed, lambdified = array_rhs(model)
+    print(f"RHS on 1,000 trials at once: {printed:.0f} us per call (the module printed for "
+          f"arrays), {lambdified:.0f} us (lambdify + numpy.linalg.solve)\n", flush=True)
     print("| 1,000 trials of project2 (16 s each) | wall s | ms per trial | CPU s (local) | "
           "x one by one |\n|---|---|---|---|---|")
     ways = [("batched, serial, summary only", {"jobs": 1, "tables": False}),
