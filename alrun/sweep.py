@@ -13,7 +13,7 @@ with spawn (each worker imports SymPy and SciPy and compiles again); serially 0.
 
 The trials go to the workers in chunks, one per worker (``chunks``), and a chunk's
 trials that share their settings integrate at once (``backends/batch.py``): a
-1,000-trial study of project2 takes 1.3 CPU seconds where one by one takes 33.
+1,000-trial study of project2 takes 1.3 CPU seconds where one by one takes 33 s.
 ``Runner`` computes a chunk and ``Writer`` writes its files, so that a Dask cluster
 (``cluster.py``) runs the same trial code and writes here.
 """
