@@ -156,3 +156,19 @@ def test_long_runs_batch_fewer_trials_at_once(project2, monkeypatch):
     runs = batch.simulate_many(project2, many, batch.array_bind(project2), compile_model(project2))
     assert sizes == [40, 40, 20]
     assert_same_as_alone(project2, many[::20], runs[::20])
+
+
+def test_spawned_workers_batch_the_same_numbers(tmp_path, project2, monkeypatch):
+    """Where workers are spawned (macOS, Windows) they print the array module themselves."""
+    import filecmp
+    import multiprocessing
+
+    planned = sweep.trials(project2, {"TB": np.linspace(-10, -20, 64)}, TABLE7)
+    forked = sweep.run_trials(project2, planned, Outputs(tmp_path / "fork"), jobs=2)
+    monkeypatch.setattr(sweep, "_context", lambda: multiprocessing.get_context("spawn"))
+    spawned = sweep.run_trials(project2, planned, Outputs(tmp_path / "spawn"), jobs=2)
+    assert [d.last for d in spawned] == [d.last for d in forked]
+    names = sorted(p.name for p in (tmp_path / "fork").iterdir())
+    assert len(names) == 64
+    assert all(filecmp.cmp(tmp_path / "fork" / n, tmp_path / "spawn" / n, shallow=False)
+               for n in names)
