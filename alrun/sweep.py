@@ -101,7 +101,11 @@ def trials(model: Model, sweeps: dict, base: dict | None = None,
 
 class Runner:
     """Computes trials of one model: many at once where they share settings
-    (``backends/batch.py``), else one by one; compiled once, when first needed."""
+    (``backends/batch.py``), else one by one; compiled once, when first needed.
+
+    ``numeric`` and ``arrays`` (the array module's ``bind``; False for none) may come
+    compiled, as forked workers inherit them; None means make them when needed.
+    """
 
     def __init__(self, model: Model, numeric: Numeric | None = None, arrays=None):
         self.model, self._numeric, self._arrays = model, numeric, arrays
@@ -129,7 +133,8 @@ class Runner:
                                                                        trial.overrides)))
             except AlrunError as error:
                 raise _named(trial, error) from None
-        arrays = self.arrays if len(chunk) >= batch.BATCH_MIN else None
+        # (a chunk too small to batch need not print the array module at all)
+        arrays = self.arrays if len(chunk) >= batch.BATCH_MIN else False
         results = batch.simulate_many(self.model, many, arrays or None, self.numeric)
         for trial, result in zip(chunk, results):
             if isinstance(result, AlrunError):
