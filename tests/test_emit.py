@@ -303,7 +303,8 @@ def test_cli_refuses_to_emit_a_script_without_equations_of_motion(tmp_path):
     result = CliRunner().invoke(main, [str(script), "--emit", "py", "--outdir",
                                        str(tmp_path / "out")])
     assert result.exit_code == 1
-    assert "error: the script has no equations of motion to emit (no KANE())" in result.output
+    assert ("error: the script has no equations to emit (no KANE(), CODE ALGEBRAIC or "
+            "CODE NONLINEAR)") in result.output
     assert not (tmp_path / "out").exists()
 
 

@@ -13,7 +13,9 @@ or the solve is made once, here:
 5. the solve of ``COEF * u' = RHS``: in closed form (adjugate over determinant) for up
    to ``CLOSED_FORM`` speeds, otherwise a dense solve each printer writes its own way.
 
-The outputs are lowered the same way, as a block of their own.  Printers only choose
+The outputs are lowered the same way, as a block of their own; so are the equations of
+CODE ALGEBRAIC (a linear system and its solve) and CODE NONLINEAR (residuals and their
+Jacobian), by ``lower_equations``.  Printers only choose
 spellings: a lowered expression is never read back as code.
 """
 
@@ -53,7 +55,7 @@ class Names:
         self.pattern = re.compile(f"{GENERATED}|{reserved_pattern}")
         self.taken: set = set()
         self.symbols = {TIME: sp.Symbol("t")}
-        for thing in model.states + model.parameters:
+        for thing in model.states + model.parameters + model.unknowns:
             self.symbols[thing] = sp.Symbol(self.take(identifier(self.script(thing)),
                                                       generated=False))
 
@@ -136,17 +138,53 @@ def lower(model: Model, names: Names, order: str = "canonical") -> Lowered:
     kinematic = [lean(names.plain(e)) for e in model.kindiffs]
     entries, solve = {}, None
     if model.speeds:
-        matrix, entries = _named_matrix(model, names)
+        matrix, entries = _named_matrix(
+            model.mass_matrix.applyfunc(lambda e: lean(names.plain(e))), names)
         forcing = {sp.Symbol(names.take(f"rhs_{i + 1}")): lean(names.plain(e))
                    for i, e in enumerate(model.forcing)}
         entries.update(forcing)
         unknowns = [sp.Symbol(names.take(f"{names.of(u)}p")) for u in model.speeds]
-        solve = _solve(Solve(matrix, list(forcing), unknowns))
+        solve = _solve(Solve(matrix, list(forcing), unknowns), "the mass matrix is singular")
     steps, left = _cse([*kinematic, *entries.values()], order)
     k = len(kinematic)
     derivatives = Block([*steps, *zip(entries, left[k:])], left[:k])
     outputs = Block(*_cse([lean(names.plain(c.expr)) for c in model.columns], order))
     return Lowered(names, derivatives, solve, outputs)
+
+
+@dataclass
+class Equations:
+    """CODE ALGEBRAIC/NONLINEAR lowered: the ``unknowns``' symbols, and either the linear
+    system (``block``'s steps end with its matrix and right-hand-side entries; ``solve``
+    gives the unknowns) or, for ``kind`` "nonlinear", the residuals (``block.values``)
+    and the Jacobian's entries row by row (``jacobian.values``)."""
+
+    kind: str
+    unknowns: list
+    block: Block
+    solve: Solve | None = None
+    jacobian: Block | None = None
+
+
+def lower_equations(model: Model, names: Names, order: str = "canonical") -> Equations:
+    """The script's CODE ALGEBRAIC or NONLINEAR equations, lowered for printing."""
+    kind, equations, unknowns = model.algebraic
+    x = [names.symbols[u] for u in unknowns]
+    residuals = [lean(names.plain(e)) for e in equations]
+    jacobian = sp.Matrix(residuals).jacobian(x)
+    if kind == "nonlinear":
+        return Equations(kind, x, Block(*_cse(residuals, order)),
+                         jacobian=Block(*_cse(list(jacobian), order)))
+    if any(e.has(*x) for e in jacobian):
+        raise AlrunError("CODE ALGEBRAIC needs equations linear in the unknowns "
+                         "(use CODE NONLINEAR)")
+    matrix, entries = _named_matrix(jacobian, names)
+    rest = [-e.xreplace(dict.fromkeys(x, 0)) for e in residuals]
+    rhs = {sp.Symbol(names.take(f"rhs_{i + 1}")): e for i, e in enumerate(rest)}
+    entries.update(rhs)
+    steps, left = _cse(list(entries.values()), order)
+    solve = _solve(Solve(matrix, list(rhs), x), "the equations do not fix the unknowns")
+    return Equations(kind, x, Block([*steps, *zip(entries, left)], []), solve)
 
 
 def lean(expr: sp.Expr) -> sp.Expr:
@@ -174,15 +212,16 @@ def _cse(exprs: list, order: str) -> tuple[list, list]:
     return sp.cse(exprs, symbols=symbols, order=order)
 
 
-def _named_matrix(model: Model, names: Names) -> tuple[sp.Matrix, dict]:
-    """COEF with each distinct non-numeric entry a symbol ``coef_i_j``, and those entries."""
+def _named_matrix(lowered: sp.Matrix, names: Names) -> tuple[sp.Matrix, dict]:
+    """The matrix with each distinct entry that is not a number or a name a symbol
+    ``coef_i_j``, and those entries (a mass matrix is symmetric: each off-diagonal
+    entry is computed once)."""
     entries, symbol_of = {}, {}
-    n = len(model.speeds)
-    matrix = sp.zeros(n, n)
-    for i in range(n):
-        for j in range(n):
-            expr = lean(names.plain(model.mass_matrix[i, j]))
-            if expr.is_Number:
+    matrix = sp.zeros(*lowered.shape)
+    for i in range(lowered.rows):
+        for j in range(lowered.cols):
+            expr = lowered[i, j]
+            if expr.is_Number or expr.is_Symbol:
                 matrix[i, j] = expr
                 continue
             if expr not in symbol_of:
@@ -192,14 +231,15 @@ def _named_matrix(model: Model, names: Names) -> tuple[sp.Matrix, dict]:
     return matrix, entries
 
 
-def _solve(solve: Solve) -> Solve:
-    """``solve`` in closed form (adjugate / determinant) when it is small enough."""
+def _solve(solve: Solve, singular: str) -> Solve:
+    """``solve`` in closed form (adjugate / determinant) when it is small enough;
+    ``singular`` says what a zero determinant means."""
     n = solve.matrix.rows
     if n > CLOSED_FORM:
         return solve
     det = solve.matrix.det(method="laplace")
     if det == 0:
-        raise AlrunError("the mass matrix is singular for every state")
+        raise AlrunError(f"{singular} for every state")
     steps = []
     if not (det.is_Symbol or det.is_Number):
         steps = [(sp.Symbol("det"), det)]

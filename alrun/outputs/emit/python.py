@@ -1,23 +1,23 @@
 """Model -> a standalone Python program (NumPy and SciPy only), in place of Autolev's
 MATLAB program.
 
-``emit`` fills the named blocks of ``python_template.TEMPLATE``: a header, the inputs
-(the script's values, or ``--set`` given to alrun, in the script's units), the unit
-conversions, the output table's heading, ``derivatives`` (common subexpressions
-eliminated, then the ``COEF * u' = RHS`` solve) and ``outputs``.  Expressions are
-printed by SymPy's ``PythonCodePrinter``; nothing is ever read back as code.
+``emit`` fills the named blocks of ``python_template``: a header, the inputs (the
+script's values, or ``--set`` given to alrun, in the script's units), the unit
+conversions, the output table's heading, the equations as ``backends/lower.py``
+lowered them and ``outputs``, then the driver of the program's kind: Autolev's loop
+for dynamics (``derivatives``: the kinematical rates, then the ``COEF * u' = RHS``
+solve), the solve of CODE ALGEBRAIC's linear equations (``unknowns``), or a root finder
+on CODE NONLINEAR's ``residuals`` and their ``jacobian``.  Expressions are printed by
+SymPy's ``PythonCodePrinter``; nothing is ever read back as code.
 """
 
 from __future__ import annotations
 
 import builtins
-import io
-import itertools
 import json
 import keyword
 import math
 import textwrap
-import tokenize
 from pathlib import Path
 from string import Template
 
@@ -26,25 +26,25 @@ from sympy.printing.codeprinter import PrintMethodNotImplementedError
 from sympy.printing.pycode import PythonCodePrinter
 
 from ... import __version__
-from ...backends.lower import Lowered, Names, Solve, lower
-from ...backends.simulate import given_inputs, input_key
+from ...backends.lower import Block, Equations, Lowered, Names, Solve, lower, lower_equations
 from ...errors import AlrunError
-from ...model import Model, degree_factor, settings
-from ..table import CELL_FORMAT, format_table, heading
-from .python_template import TEMPLATE
+from ...model import Model
+from ..table import CELL_FORMAT
+from . import program
+from .python_template import DRIVERS, HEAD, TAIL
 
 WIDTH = 79  # PEP 8
 INDENT = "    "
 #: Names the emitted program uses for its own purposes, which script names avoid.
 RESERVED = set(keyword.kwlist) | set(dir(builtins)) | {
-    "t", "state", "constants", "math", "np", "solve_ivp", "det", "coef", "rhs", "DEG_TO_RAD",
-    "RAD_TO_DEG", "l", "I", "O",  # the last three: E741, ambiguous names
+    "t", "state", "constants", "math", "np", "solve_ivp", "root", "det", "coef", "rhs",
+    "DEG_TO_RAD", "RAD_TO_DEG", "l", "I", "O",  # the last three: E741, ambiguous names
 }
-BINARY = {"+", "-", "*", "/"}
-SINGULAR = 'raise ArithmeticError(f"the mass matrix is singular at t = {t:g}")'
-#: The settings block: Autolev's names, and the unit of each (``t`` means time's unit).
-SETTING_UNITS = {"TINITIAL": "t", "TFINAL": "t", "INTEGSTP": "t", "PRINTINT": None,
-                 "ABSERR": None, "RELERR": None}
+#: What a singular matrix means, for each kind of program.
+SINGULAR = {
+    "dynamics": 'raise ArithmeticError(f"the mass matrix is singular at t = {t:g}")',
+    "algebraic": 'raise ArithmeticError("the equations do not fix the unknowns")',
+}
 
 
 class _Printer(PythonCodePrinter):
@@ -54,65 +54,66 @@ class _Printer(PythonCodePrinter):
 
 def emit(model: Model, overrides: dict | None = None) -> str:
     """The program's text; ``overrides`` (lower-case name -> value) become its defaults."""
-    if not model.has_dynamics:
-        raise AlrunError("the script has no equations of motion to emit (no KANE())")
+    kind = program.kind(model)
     names = Names(model, RESERVED)
     lowered = lower(model, names)
-    given = given_inputs(model, overrides)
+    given = program.inputs(model, overrides)
+    run, title, driver = DRIVERS[kind]
+    if kind == "dynamics":
+        equations, imports = _derivatives(model, lowered), _imports(lowered.solve)
+    else:
+        equations, imports = _equations(model, names, lower_equations(model, names))
     blocks = {
         "header": _header(model),
-        "imports": _imports(lowered),
-        "inputs": _inputs(model, names, given),
-        "degrees": _degrees(model, names, given),
+        "imports": imports,
+        "inputs": _inputs(given),
+        "degrees": _degrees(given),
         "table": _table(model),
-        "derivatives": _derivatives(model, lowered),
+        "equations": equations,
         "outputs": _outputs(model, lowered),
+        "driver": title,
+        "run": run,
     }
-    return Template(TEMPLATE).substitute(blocks)
+    return Template(HEAD + driver + TAIL).substitute(blocks)
 
 
 # --------------------------------------------------------------------- blocks
 def _header(model: Model) -> str:
     """The module docstring (quotes and backslashes in file names would break it)."""
     script = Path(model.path).name
-    return '"""' + _docstring_safe(
-        f"{model.name}.py: the equations of motion of {script}, simulated as\n"
-        f"Autolev's program did, writing the table {model.name}.1.\n\n"
-        f"Generated by alrun {__version__} from {script}; regenerate it with\n"
-        f"``alrun {script} --emit py`` rather than editing it.  Needs only NumPy and\n"
-        "SciPy.  Usage::\n\n"
-        f"    python3 {model.name}.py [--tfinal T] [--set NAME=VALUE ...] [--outdir DIR]\n"
-    ) + '"""'
+    paragraphs = [
+        (f"{model.name}.py: the {program.subject(model)} of {script}, {program.verb(model)} "
+         f"as Autolev's program did, writing the table {model.name}.1."),
+        (f"Generated by alrun {__version__} from {script}; regenerate it with ``alrun "
+         f"{script} --emit py`` rather than editing it.  Needs only NumPy and SciPy.  Usage::"),
+    ]
+    usage = textwrap.wrap(f"python3 {model.name}.py [--tfinal T] [--set NAME=VALUE ...] "
+                          "[--outdir DIR]", WIDTH, initial_indent=INDENT,
+                          subsequent_indent=INDENT * 2, break_long_words=False)
+    text = "\n\n".join("\n".join(textwrap.wrap(p, WIDTH - 3 * (i == 0), break_long_words=False))
+                       for i, p in enumerate(paragraphs))
+    return '"""' + _docstring_safe(text + "\n\n" + "\n".join(usage) + "\n") + '"""'
 
 
 def _docstring_safe(text: str) -> str:
     return text.replace("\\", "/").replace('"', "'")
 
 
-def _imports(lowered: Lowered) -> str:
-    dense = lowered.solve is not None and lowered.solve.values is None
-    numpy = "import numpy as np\n" if dense else ""
-    return f"{numpy}from scipy.integrate import solve_ivp"
+def _imports(solve: Solve | None) -> str:
+    dense = solve is not None and solve.values is None
+    return _import_block([*["import numpy as np"] * dense, "from scipy.integrate import solve_ivp"])
 
 
-def _inputs(model: Model, names: Names, given: dict) -> str:
+def _import_block(lines: list) -> str:
+    """The third-party imports, set off by blank lines (none: nothing)."""
+    return "".join(f"\n{line}" for line in lines) + "\n" * bool(lines)
+
+
+def _inputs(given: program.Inputs) -> str:
     """CONSTANTS, INITIAL_VALUES and SETTINGS, each value with its unit as a comment."""
-    def entry(thing):
-        value, _ = given.get(input_key(thing), (None, None))
-        note = _unit(model, given, thing) or ""
-        if value is None:
-            value, note = 0.0, f"{note} (no INPUT value: 0.0, as in Autolev)".strip()
-        return names.script(thing), value, note
-
-    time_unit = model.units.get("t")
-    values = settings(given)
-    blocks = [
-        _dict("CONSTANTS", [entry(p) for p in model.parameters]),
-        _dict("INITIAL_VALUES", [entry(s) for s in model.states]),
-        _dict("SETTINGS", [(name, values[name.lower()], time_unit if unit == "t" else unit)
-                           for name, unit in SETTING_UNITS.items()]),
-    ]
-    return "\n".join(blocks)
+    return "\n".join([_dict("CONSTANTS", given.constants),
+                      _dict("INITIAL_VALUES", given.initial),
+                      _dict("SETTINGS", given.settings)])
 
 
 def _dict(title: str, entries: list) -> str:
@@ -123,26 +124,15 @@ def _dict(title: str, entries: list) -> str:
     return "\n".join([f"{title} = {{", *lines, "}"])
 
 
-def _unit(model: Model, given: dict, thing) -> str | None:
-    """The unit an input is given in: its INPUT statement's, else its UNITS statement's."""
-    key = input_key(thing)
-    return given.get(key, (None, None))[1] or model.units.get(key)
-
-
-def _degrees(model: Model, names: Names, given: dict) -> str:
+def _degrees(given: program.Inputs) -> str:
     """The inputs given in degrees, converted on entry as ``resolve_inputs`` does."""
-    spelled = [_string(names.script(s)) for s in model.parameters + model.states
-               if degree_factor(_unit(model, given, s)) != 1.0]
-    return f"IN_DEGREES = {{{', '.join(spelled)}}}" if spelled else "IN_DEGREES = set()"
+    spelled = ", ".join(map(_string, given.degrees))
+    return f"IN_DEGREES = {{{spelled}}}" if spelled else "IN_DEGREES = set()"
 
 
 def _table(model: Model) -> str:
     """The file name, the heading lines and the row format of ``alrun.outputs.table``."""
-    filename = f"{model.name}.1"
-    names, units = [c.name for c in model.columns], [c.unit for c in model.columns]
-    top = format_table(filename, names, units, [])
-    head = heading(names, units)
-    start = top[: len(top) - len(head)]
+    filename, start, head = program.table(model)
     lines = [INDENT + _string(line[i:i + 60]) for line in head.splitlines(keepends=True)
              for i in range(0, len(line), 60)]
     return "\n".join([
@@ -167,7 +157,7 @@ def _derivatives(model: Model, lowered: Lowered) -> str:
     ]
     used = [e for _, e in block.steps] + block.values
     lines = [*docstring, *_unpack(model, names, used), *_assign(block.steps),
-             *(_solve(solve) if solve else []),
+             *(_solve(solve, SINGULAR["dynamics"]) if solve else []),
              *_code("return ", f"[{', '.join(map(_print, [*block.values, *unknowns]))}]")]
     return "def derivatives(t, state, constants):\n" + _indented(lines)
 
@@ -176,12 +166,12 @@ def _primed(things: list, names: Names) -> str:
     return ", ".join(f"{names.of(s)}'" for s in things)
 
 
-def _solve(solve: Solve) -> list:
-    """The speeds' rates: the lowered closed form, or ``numpy.linalg.solve``."""
+def _solve(solve: Solve, singular: str) -> list:
+    """The unknowns of ``solve``: its lowered closed form, or ``numpy.linalg.solve``."""
     if solve.values is not None:
         lines = _assign(solve.steps)
         if not solve.det.is_Number:
-            lines += [f"if {solve.det} == 0:", INDENT + SINGULAR]
+            lines += [f"if {solve.det} == 0:", INDENT + singular]
         return lines + _assign(solve.values)
     rows = ", ".join("[" + ", ".join(map(_print, solve.matrix.row(i))) + "]"
                      for i in range(solve.matrix.rows))
@@ -189,11 +179,50 @@ def _solve(solve: Solve) -> list:
         *_code("coef = ", f"np.array([{rows}])"),
         *_code("rhs = ", f"np.array([{', '.join(map(_print, solve.rhs))}])"),
         "try:",
-        *(INDENT + line for line in _code(f"{', '.join(map(str, solve.unknowns))} = ",
+        *(INDENT + line for line in _code(f"{', '.join(map(str, solve.unknowns))}"
+                                          f"{',' * (len(solve.unknowns) == 1)} = ",
                                           "np.linalg.solve(coef, rhs)", INDENT * 2)),
         "except np.linalg.LinAlgError:",
-        f"{INDENT}{SINGULAR} from None",
+        f"{INDENT}{singular} from None",
     ]
+
+
+def _equations(model: Model, names: Names, equations: Equations) -> tuple[str, str]:
+    """CODE ALGEBRAIC's ``unknowns(constants)``, or CODE NONLINEAR's ``residuals`` and
+    ``jacobian``; and the imports they need."""
+    spelled = ", ".join(names.of(u) for u in model.unknowns)
+    block = equations.block
+    if equations.kind == "nonlinear":
+        n = len(equations.unknowns)
+        jacobian = equations.jacobian
+        rows = [jacobian.values[i:i + n] for i in range(0, len(jacobian.values), n)]
+        matrix = "[" + ", ".join("[" + ", ".join(map(_print, row)) + "]" for row in rows) + "]"
+        residuals = _function(
+            "residuals(state, constants)",
+            [f'"""The residuals of the equations at the unknowns [{spelled}]."""'],
+            model, names, block, _code("return ", f"[{', '.join(map(_print, block.values))}]"))
+        slopes = _function(
+            "jacobian(state, constants)",
+            ['"""The residuals\' derivatives: a row per equation, a column per unknown."""'],
+            model, names, jacobian, _code("return ", matrix))
+        return f"{residuals}\n\n\n{slopes}", _import_block(["from scipy.optimize import root"])
+    solve = equations.solve
+    reads = Block(block.steps, [*solve.matrix, *(e for _, e in solve.values or [])])
+    text = _function(
+        "unknowns(constants)",
+        [f'"""The unknowns [{spelled}]: the solution of COEF * [{spelled}] = RHS."""'],
+        model, names, reads,
+        [*_solve(solve, SINGULAR["algebraic"]),
+         *_code("return ", f"[{', '.join(map(str, solve.unknowns))}]")])
+    return text, _import_block(["import numpy as np"] * (solve.values is None))
+
+
+def _function(signature: str, docstring: list, model: Model, names: Names, block: Block,
+              ending: list) -> str:
+    """``def signature:``, unpacking what ``block`` reads, its steps, then ``ending``."""
+    used = [e for _, e in block.steps] + list(block.values)
+    lines = [*docstring, *_unpack(model, names, used), *_assign(block.steps), *ending]
+    return f"def {signature}:\n" + _indented(lines)
 
 
 def _outputs(model: Model, lowered: Lowered) -> str:
@@ -231,7 +260,7 @@ def _unpack(model: Model, names: Names, exprs: list) -> list:
     """``q1, q2, ... = state`` and ``LA, ... = constants``, ``_`` for those not in ``exprs``."""
     used = set().union(*(sp.S(e).free_symbols for e in exprs))
     lines = []
-    for things, source in ((model.states, "state"), (model.parameters, "constants")):
+    for things, source in ((program.state(model), "state"), (model.parameters, "constants")):
         spelled = [names.of(s) if names.symbols[s] in used else "_" for s in things]
         if set(spelled) - {"_"}:
             lines += _code(f"{', '.join(spelled)}{',' if len(things) == 1 else ''} = ", source)
@@ -254,29 +283,4 @@ def _code(head: str, code: str, indent: str = INDENT) -> list:
     """
     if len(indent + head + code) <= WIDTH:
         return [head + code]
-    lines, current = [], INDENT
-    for piece in _pieces(code):
-        if current.strip() and len(indent + current + piece.rstrip()) > WIDTH:
-            lines.append(current.rstrip())
-            current = INDENT + piece.lstrip()
-        else:
-            current += piece
-    lines.append(current.rstrip())
-    return [f"{head}(", *lines, ")"]
-
-
-def _pieces(code: str) -> list:
-    """``code`` cut before binary ``+ - * /`` and after commas (tokens stay whole)."""
-    cuts, previous = [0], None
-    tokens = tokenize.generate_tokens(io.StringIO(code).readline)
-    for token in tokens:
-        column = token.start[1]
-        binary = previous is not None and (previous.type in (tokenize.NAME, tokenize.NUMBER)
-                                           or previous.string == ")")
-        operator = token.type == tokenize.OP and token.string in BINARY and binary
-        if operator or (previous is not None and previous.string == ","):
-            cuts.append(column)
-        if token.type not in (tokenize.NEWLINE, tokenize.ENDMARKER):
-            previous = token
-    cuts.append(len(code))
-    return [code[a:b] for a, b in itertools.pairwise(cuts) if b > a]
+    return [f"{head}(", *program.fill(code, INDENT, WIDTH - len(indent), INDENT), ")"]

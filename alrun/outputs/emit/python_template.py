@@ -1,11 +1,13 @@
-"""The file template of the Python back end: the fixed text, with ``$block`` slots.
+"""The file templates of the Python back end: the fixed text, with ``$block`` slots.
 
 ``python.py`` fills the slots (``string.Template``) for one model.  The fixed parts
-are Autolev's driver loop (``SolveOrdinaryDifferentialEquations`` in ``project2.m``)
-and the command line, written once here so that every emitted program shares them.
+are the drivers -- Autolev's loop (``SolveOrdinaryDifferentialEquations`` in
+``project2.m``) for dynamics, a root finder for CODE NONLINEAR -- and the command
+line, written once here so that every emitted program shares them.  A program is
+``HEAD``, its kind's driver (``DRIVERS``), then ``TAIL``.
 """
 
-TEMPLATE = '''\
+HEAD = '''\
 $header
 
 import argparse
@@ -13,9 +15,7 @@ import math
 import os
 import sys
 import tempfile
-
 $imports
-
 # ----------------------------------------------------------------------------
 # Inputs, in the script's UNITS.  --set NAME=VALUE (any case) overrides one.
 
@@ -35,20 +35,22 @@ $degrees
 $table
 
 # ----------------------------------------------------------------------------
-# The equations of motion.
+# The equations.
 
 
-$derivatives
+$equations
 
 
 $outputs
 
 
 # ----------------------------------------------------------------------------
-# Autolev's driver loop, and the command line.
+# $driver, and the command line.
 
 
-def simulate(constants, state, settings):
+'''
+
+DYNAMICS = '''def simulate(constants, state, settings):
     """The output rows: one at TINITIAL, then one every PRINTINT steps.
 
     Each step of INTEGSTP is one Dormand-Prince solve (RK45, like MATLAB's
@@ -81,7 +83,42 @@ def simulate(constants, state, settings):
     return rows
 
 
-def format_rows(rows):
+'''
+
+ALGEBRAIC = '''def solve(constants, state, settings):
+    """The table's one row: the outputs at the solution of the equations."""
+    return [outputs(0.0, unknowns(constants), constants)]
+
+
+'''
+
+NONLINEAR = '''def solve(constants, state, settings):
+    """The table's one row: the outputs where every residual vanishes (to
+    1e-9), found from the unknowns' INPUT values by Newton's method with a
+    trust region (MINPACK's hybrd), then Levenberg-Marquardt from the same
+    start if that stalls.
+    """
+    for method in ("hybr", "lm"):
+        solution = root(residuals, state, args=(constants,), jac=jacobian,
+                        method=method, tol=1e-14)
+        found = [float(v) for v in solution.x]
+        if all(map(math.isfinite, found)) and max(
+                map(abs, residuals(found, constants))) < 1e-9:
+            return [outputs(0.0, found, constants)]
+    raise ArithmeticError("no solution found from the INPUT values "
+                          f"({solution.message.strip()})")
+
+
+'''
+
+#: Each kind of program: its driver's name, the title of its section, its text.
+DRIVERS = {
+    "dynamics": ("simulate", "Autolev's driver loop", DYNAMICS),
+    "algebraic": ("solve", "The solve", ALGEBRAIC),
+    "nonlinear": ("solve", "The root finder", NONLINEAR),
+}
+
+TAIL = '''def format_rows(rows):
     """The rows of the table, each number in ROW_FORMAT."""
     return "".join("".join(ROW_FORMAT % v for v in row) + "\\n" for row in rows)
 
@@ -151,7 +188,7 @@ def main(argv=None):
     parser, args = parse_arguments(argv)
     constants, state, settings = chosen_inputs(parser, args)
     try:
-        body = format_rows(simulate(constants, state, settings))
+        body = format_rows($run(constants, state, settings))
     except (ArithmeticError, ValueError) as error:
         sys.exit(f"error: {error}")
     os.makedirs(args.outdir, exist_ok=True)

@@ -1,0 +1,180 @@
+"""The file templates of the MATLAB/Octave back end: fixed text with ``$block`` slots.
+
+``matlab.py`` fills the slots (``string.Template``) for one model.  The fixed parts
+are Autolev's driver loop (``SolveOrdinaryDifferentialEquations`` in ``project2.m``),
+the reading of name-value overrides and the writing of the table, written once here
+so that every emitted program shares them.  Only MATLAB's core functions are used
+(``ode45``, ``odeset``, ``fprintf``), so the program runs in MATLAB and GNU Octave.
+"""
+
+HEAD = '''\
+function $function(varargin)
+$header
+[constants, state, settings, options] = chosen_inputs(varargin);
+rows = $rows;
+write_table(rows, options);
+end
+
+% ----------------------------------------------------------------------------
+% Inputs, in the script's UNITS.  $function('NAME', VALUE, ...) overrides one.
+
+function [constants, initial, settings, in_degrees] = default_inputs()
+$inputs
+end
+
+% ----------------------------------------------------------------------------
+% The output table, as Autolev's program wrote it.
+
+function [filename, file_start, heading] = table_text()
+$table
+end
+
+% ----------------------------------------------------------------------------
+% The equations.
+
+$equations
+
+$outputs
+'''
+
+DYNAMICS = '''
+% ----------------------------------------------------------------------------
+% Autolev's driver loop.
+
+function rows = simulate(constants, state, settings)
+% The output rows: one at TINITIAL, then one every PRINTINT steps.  Each step
+% of INTEGSTP is one ode45 (Dormand-Prince) solve with tolerances RELERR and
+% ABSERR, as in Autolev's program.
+t0 = settings.TINITIAL;
+tf = settings.TFINAL;
+h = settings.INTEGSTP;
+if h <= 0
+  error('alrun:settings', 'INTEGSTP must be positive, not %g', h);
+end
+ode_options = odeset('RelTol', settings.RELERR, 'AbsTol', settings.ABSERR, ...
+                     'MaxStep', h);
+rates = @(t, y) derivatives(t, y, constants);
+t = t0;
+y = state;
+rows = [];
+counter = 0;
+while true
+  ahead = t + 0.01 * h;
+  if (tf >= t0 && ahead >= tf) || (tf <= t0 && ahead <= tf)
+    counter = -1;
+  end
+  if counter <= 0.01
+    rows(end + 1, :) = outputs(t, y, constants);
+    if counter == -1
+      break;
+    end
+    counter = settings.PRINTINT;
+  end
+  [times, states] = ode45(rates, [t, t + h], y, ode_options);
+  if abs(times(end) - (t + h)) >= abs(0.001 * h)
+    error('alrun:integration', 'numerical integration failed at t = %g', ...
+          times(end));
+  end
+  t = times(end);
+  y = states(end, :).';
+  counter = counter - 1;
+end
+end
+'''
+
+TAIL = '''
+% ----------------------------------------------------------------------------
+% The command line: name-value overrides, and writing the table.
+
+function [constants, state, settings, options] = chosen_inputs(args)
+% Constants, initial state (radians) and settings after the overrides, which
+% are 'NAME', VALUE pairs (any case; VALUE a number or its text), and the
+% options '-outdir', FOLDER and '-quiet'.
+[constant_table, initial_table, setting_table, in_degrees] = default_inputs();
+tables = {constant_table, initial_table, setting_table};
+options = struct('outdir', '.', 'quiet', false);
+k = 1;
+while k <= numel(args)
+  name = args{k};
+  if ~ischar(name)
+    error('alrun:usage', 'argument %d: expected an input name', k);
+  end
+  if strcmpi(name, '-quiet')
+    options.quiet = true;
+    k = k + 1;
+    continue;
+  end
+  if k == numel(args)
+    error('alrun:usage', '%s: expected a value after it', name);
+  end
+  value = args{k + 1};
+  if strcmpi(name, '-outdir')
+    options.outdir = value;
+  else
+    tables = override(tables, name, value);
+  end
+  k = k + 2;
+end
+constants = radians(tables{1}, in_degrees);
+state = radians(tables{2}, in_degrees);
+settings = cell2struct(tables{3}(:, 2), tables{3}(:, 1), 1);
+end
+
+function tables = override(tables, name, value)
+% The tables with the input called NAME (any case) set to VALUE.
+if ischar(value)
+  text = value;
+  value = str2double(text);
+  if isnan(value) && ~strcmpi(strtrim(text), 'nan')
+    error('alrun:usage', '%s=%s: not a number', name, text);
+  end
+end
+if ~isnumeric(value) || ~isscalar(value)
+  error('alrun:usage', '%s: the value must be one number', name);
+end
+for i = 1:numel(tables)
+  found = find(strcmpi(tables{i}(:, 1), name));
+  if ~isempty(found)
+    tables{i}{found, 2} = double(value);
+    return;
+  end
+end
+known = cellfun(@(table) table(:, 1).', tables, 'UniformOutput', false);
+error('alrun:usage', 'there is no input named %s (the inputs: %s)', name, ...
+      strjoin(sort([known{:}]), ', '));
+end
+
+function values = radians(table, in_degrees)
+% The values of an input table as a column, those given in degrees in radians.
+values = cell2mat(table(:, 2));
+if isempty(values)
+  values = zeros(0, 1);
+end
+converted = ismember(table(:, 1), in_degrees);
+values(converted) = values(converted) * pi / 180;
+end
+
+function write_table(rows, options)
+% Write the table through a temporary file and a rename; print it unless quiet.
+[filename, file_start, heading] = table_text();
+row_format = [repmat(' %- 14.6E', 1, size(rows, 2)), '\\n'];
+if ~exist(options.outdir, 'dir')
+  mkdir(options.outdir);
+end
+path = fullfile(options.outdir, filename);
+temporary = [path, '.tmp'];
+stream = fopen(temporary, 'w');
+if stream == -1
+  error('alrun:output', 'cannot write %s', temporary);
+end
+fprintf(stream, '%s', file_start, heading);
+fprintf(stream, row_format, rows.');
+fclose(stream);
+movefile(temporary, path, 'f');
+if ~options.quiet
+  fprintf('%s', heading);
+  fprintf(row_format, rows.');
+  fprintf('\\n Output is in the file %s\\n', path);
+end
+end
+'''
