@@ -11,7 +11,7 @@ HEAD = '''\
 function $function(varargin)
 $header
 [constants, state, settings, options] = chosen_inputs(varargin);
-rows = $rows;
+rows = $run(constants, state, settings);
 write_table(rows, options);
 end
 
@@ -81,6 +81,48 @@ while true
 end
 end
 '''
+
+ALGEBRAIC = '''
+% ----------------------------------------------------------------------------
+% The solve.
+
+function rows = solve(constants, ~, ~)
+% The table's one row: the outputs at the solution of the equations.
+rows = outputs(0, unknowns(constants), constants);
+end
+'''
+
+NONLINEAR = '''
+% ----------------------------------------------------------------------------
+% The root finder.
+
+function rows = solve(constants, guesses, ~)
+% The table's one row: the outputs where every residual vanishes (to 1e-9),
+% found by fsolve from the unknowns' INPUT values.  fsolve is part of GNU
+% Octave; MATLAB's is in the Optimization Toolbox.  Where the equations have
+% several roots, fsolve may find another one than alrun's solver (MINPACK's
+% hybrd) from the same start.
+fsolve_options = optimset('TolFun', 1e-14, 'TolX', 1e-14, 'Jacobian', 'on');
+found = fsolve(@(x) residuals_and_jacobian(x, constants), guesses, ...
+               fsolve_options);
+if ~all(isfinite(found)) || max(abs(residuals(found, constants))) >= 1e-9
+  error('alrun:solve', 'no solution found from the INPUT values');
+end
+rows = outputs(0, found, constants);
+end
+
+function [r, J] = residuals_and_jacobian(x, constants)
+r = residuals(x, constants);
+J = jacobian(x, constants);
+end
+'''
+
+#: Each kind of program: its driver's name and text.
+DRIVERS = {
+    "dynamics": ("simulate", DYNAMICS),
+    "algebraic": ("solve", ALGEBRAIC),
+    "nonlinear": ("solve", NONLINEAR),
+}
 
 TAIL = '''
 % ----------------------------------------------------------------------------
