@@ -167,8 +167,8 @@ def _warn_missing(names, strict: bool = False) -> None:
               help="Print nothing but warnings and errors (no table, no progress, no summary).")
 @click.option("--transcript", "show_transcript", is_flag=True,
               help="Also print the Autolev transcript (FILE.all) on stdout.")
-@click.option("--emit", metavar="LANG", help="Write a standalone program (py) instead of "
-              "simulating; --set/--tfinal become its defaults.")
+@click.option("--emit", metavar="LANG", help="Write a standalone program instead of running: "
+              "py (NumPy/SciPy) or m (MATLAB/Octave); --set/--tfinal become its defaults.")
 @click.option("--strict", is_flag=True,
               help="Refuse to run when a constant or initial value has no INPUT value.")
 @click.option("--debug", is_flag=True, help="Show Python tracebacks (for bug reports).")

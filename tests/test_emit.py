@@ -259,10 +259,10 @@ def test_cli_emits_a_script_without_code_statement_under_its_stem(tmp_path):
 
 
 def test_cli_refuses_unknown_back_end(tmp_path):
-    result = CliRunner().invoke(main, [str(PROJECT2), "--emit", "c", "--outdir",
+    result = CliRunner().invoke(main, [str(PROJECT2), "--emit", "f77", "--outdir",
                                        str(tmp_path)])
     assert result.exit_code == 2
-    assert "error: --emit c: there is no such back end (the back ends: py)" in result.output
+    assert "error: --emit f77: there is no such back end (the back ends: m, py)" in result.output
     assert list(tmp_path.iterdir()) == []
 
 
