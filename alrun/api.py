@@ -145,21 +145,34 @@ def code_note(model: Model, table: Path) -> str | None:
 
 
 def write_table(model: Model, result: Run, outdir=".", format: str = "autolev",
-                stem: str | None = None) -> Path:
+                stem: str | None = None, warn=None) -> Path:
     """Write ``<stem>.1`` (or ``.csv``, ``.json``) into ``outdir`` atomically; returns its path.
 
-    ``stem`` defaults to the model's name (the CODE file's, as ``project2``).
+    ``stem`` defaults to the model's name (the CODE file's, as ``project2``).  The table
+    names the script that made it; ``warn(message)``, if given, hears of a table of
+    another script being replaced (the SymPy scripts all say ``CODE ... some_filename.c``).
     """
-    from .outputs.formats import table_format
+    from .outputs.formats import table_format, written_by
 
     kind = table_format(format)
     filename = f"{stem or model.name}{kind.suffix}"
     path = Path(outdir) / filename
+    script = script_path(model)
+    previous = written_by(path) if warn and path.exists() else None
+    if previous and script and previous != script:
+        warn(f"{path} was written by {previous}; this run of {script} replaces it "
+             "(give --outdir to keep both)")
     try:
-        write_atomic(path, kind.write(filename, result.names, result.units, result.rows))
+        write_atomic(path, kind.write(filename, result.names, result.units, result.rows,
+                                      script=script))
     except OSError as error:
         raise UsageError(f"cannot write it ({error.strerror or error})", file=str(path)) from None
     return path
+
+
+def script_path(model: Model) -> str | None:
+    """The script's absolute path, which its tables record (None for text loaded as such)."""
+    return str(Path(model.path).resolve()) if model.path != "<script>" else None
 
 
 @dataclass(frozen=True)
@@ -172,14 +185,14 @@ class Outputs:
 
 
 def save(model: Model, result: Run, outputs: Outputs = Outputs(), stem: str | None = None,
-         script: str = "", changes: dict | None = None) -> list:
+         script: str = "", changes: dict | None = None, warn=None) -> list:
     """Write a run's table and, with ``outputs.plot``, its figures; returns the files.
 
-    ``script`` and ``changes`` (name -> value as given) title the figures.  The folder
-    is made if need be.
+    ``script`` and ``changes`` (name -> value as given) title the figures; ``warn`` is
+    ``write_table``'s.  The folder is made if need be.
     """
     Path(outputs.outdir).mkdir(parents=True, exist_ok=True)
-    files = [write_table(model, result, outputs.outdir, outputs.format, stem)]
+    files = [write_table(model, result, outputs.outdir, outputs.format, stem, warn)]
     if outputs.plot:
         from .outputs import plot
 

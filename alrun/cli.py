@@ -56,19 +56,57 @@ def _files_note(files: list) -> str:
     return f"{len(files)} file{'s' * (len(files) != 1)} ({shown}{more})"
 
 
-def _echo_table(result, path, table_format: str) -> None:
-    """The table on stdout: Autolev's rows and note, or the CSV/JSON file's text."""
+def _parse_print(ctx, param, value):
+    """``--print all`` (None: no limit) or a number of rows: how much stdout gets."""
+    if value is None:
+        return PRINTED_ROWS
+    if value.lower() == "all":
+        return None
+    try:
+        rows = int(value)
+    except ValueError:
+        raise click.BadParameter(f"{value!r} is neither 'all' nor a number of rows", ctx, param)
+    if rows < 0:
+        raise click.BadParameter(f"{value!r} is negative", ctx, param)
+    return rows
+
+
+#: The most rows a run prints on stdout unless asked (``--print``): half from the start,
+#: half from the end.  The file always has them all.
+PRINTED_ROWS = 200
+
+
+def _echo_table(result, path, table_format: str, limit: int | None) -> None:
+    """The table on stdout: Autolev's rows and note, or the CSV/JSON file's text; a long
+    table shows its first and last ``limit // 2`` rows and says where the rest are."""
+    count = len(result.rows)
+    cut = limit is not None and count > limit
     if table_format != "autolev":
-        click.echo(path.read_text(encoding="utf-8"), nl=False)
+        if cut:
+            click.echo(f"({count} rows, not printed: they are in {path}; --print all "
+                       "prints them)")
+        else:
+            click.echo(path.read_text(encoding="utf-8"), nl=False)
         return
     from .outputs.table import format_row, heading
 
+    rows = [format_row(r) for r in result.rows]
+    if cut:
+        half = limit // 2
+        gap = (f"% ... {count - 2 * half} more rows, all in {path} "
+               "(--print all prints them)\n")
+        rows = [*rows[:half], gap, *rows[count - half:]]
     click.echo(heading(result.names, result.units), nl=False)
-    click.echo("".join(format_row(r) for r in result.rows), nl=False)
+    click.echo("".join(rows), nl=False)
     click.echo(f"\n Output is in the file {path}")
 
 
-def _single(model, numeric, overrides, outputs, script, quiet, show_progress, strict):
+def _warn(message: str) -> None:
+    click.echo(f"warning: {message}", err=True)
+
+
+def _single(model, numeric, overrides, outputs, script, quiet, show_progress, strict,
+            limit=PRINTED_ROWS):
     """One run: warn about missing inputs, simulate (with a bar if long), write, echo."""
     from . import api
     from .backends.simulate import resolve_inputs, violated_constraints
@@ -81,12 +119,12 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
                    "at the start; the run keeps that error", err=True)
     with LazyBar(100, "simulating", enabled=show_progress) as bar:
         result = api.run_inputs(model, inputs, numeric, progress=bar.fraction)
-    files = api.save(model, result, outputs, script=script.name, changes=overrides)
+    files = api.save(model, result, outputs, script=script.name, changes=overrides, warn=_warn)
     note = api.code_note(model, files[0])
     if note and not quiet:
         click.echo(note, err=True)
     if not quiet:
-        _echo_table(result, files[0], outputs.format)
+        _echo_table(result, files[0], outputs.format, limit)
     return files, len(result.rows)
 
 
@@ -107,14 +145,16 @@ def _sweep(model, overrides, sweeps, jobs, outputs, script, quiet, show_progress
     return [f for d in done for f in d.files], sum(d.rows for d in done)
 
 
-def _transcript(model, script, outdir, show: bool) -> None:
-    """Write ``<script>.all`` (every run does) and, with ``--transcript``, print it."""
+def _transcript(model, script, outdir, show: bool):
+    """Write ``<script>.all`` (every run does) and, with ``--transcript``, print it;
+    returns its path."""
     from . import api
 
     outdir.mkdir(parents=True, exist_ok=True)
     path = api.write_transcript(model, script, outdir)
     if show:
         click.echo(path.read_text(encoding="utf-8"), nl=False)
+    return path
 
 
 def _emit(model, overrides, sweeps, kind, outdir) -> None:
@@ -165,6 +205,9 @@ def _warn_missing(names, strict: bool = False) -> None:
               show_default=True, help="Folder for the output files.")
 @click.option("--quiet", "-q", is_flag=True,
               help="Print nothing but warnings and errors (no table, no progress, no summary).")
+@click.option("--print", "printed", metavar="ROWS|all", callback=_parse_print,
+              help=f"Rows of the table to print on stdout (first and last halves)  "
+                   f"[default: {PRINTED_ROWS}; the file has them all]")
 @click.option("--transcript", "show_transcript", is_flag=True,
               help="Also print the Autolev transcript (FILE.all) on stdout.")
 @click.option("--emit", metavar="LANG", help="Write a standalone program instead of running: "
@@ -175,8 +218,8 @@ def _warn_missing(names, strict: bool = False) -> None:
 @click.option("--no-cache", is_flag=True,
               help="Derive the model afresh and do not store it (see ALRUN_CACHE_DIR).")
 @click.version_option(__version__, prog_name="alrun")
-def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, quiet, show_transcript,
-         emit, strict, debug, no_cache):
+def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, quiet, printed,
+         show_transcript, emit, strict, debug, no_cache):
     """Run the Autolev script SCRIPT and write its output table.
 
     \b
@@ -205,6 +248,7 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
             click.echo(f"{script}: the script is empty; there is nothing to run", err=True)
             return
         model, numeric = cache.load(text, str(script), use_cache=not no_cache)
+        model.path = str(script)  # a cached model may come from a copy elsewhere
         for note in model.notes:
             click.echo(f"warning: {note}", err=True)
         if not model.has_dynamics and model.algebraic is None and emit is None:
@@ -221,18 +265,19 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
 
             require_matplotlib()
         api.check_overrides(model, overrides)  # usage errors before any file is written
-        _transcript(model, script, outdir, show_transcript)
+        transcript = _transcript(model, script, outdir, show_transcript)
         derived = time.perf_counter()
         outputs = api.Outputs(outdir, table_format.lower(), plot)
-        show_progress = not quiet and sys.stdout.isatty()
+        show_progress = not quiet  # the bar is on stderr: shown when that is a terminal
         if sweeps:
             files, rows = _sweep(model, overrides, sweeps, jobs, outputs, script, quiet,
                                  show_progress, strict)
         else:
             files, rows = _single(model, numeric, overrides, outputs, script, quiet,
-                                  show_progress, strict)
+                                  show_progress, strict, printed)
+        files.append(transcript)
         if not quiet:
-            click.echo(f"alrun: {rows} rows, {_files_note(files)}; derived in "
+            click.echo(f"alrun: {rows} row{'s' * (rows != 1)}, {_files_note(files)}; derived in "
                        f"{derived - started:.1f} s, ran in {time.perf_counter() - derived:.1f} s",
                        err=True)
     except Exception as error:  # every failure is one message, never a traceback

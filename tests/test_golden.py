@@ -50,10 +50,12 @@ def test_table7_trials_match_golden(tmp_path, tb, tc):
 
 
 def test_heading_is_autolev_text(tmp_path):
+    """Autolev's heading, but for the second line (Autolev's is ``%``): it names the script."""
     run_cli(tmp_path, "--quiet", "--tfinal", "0.5")
     ours = (tmp_path / "project2.1").read_text().splitlines()[:5]
     golden = (GOLDEN / "project2_tfinal0.5.1").read_text().splitlines()[:5]
-    assert ours == golden
+    assert ours[:1] + ours[2:] == golden[:1] + golden[2:]
+    assert golden[1] == "%" and ours[1] == f"% SCRIPT: {PROJECT2.resolve()}"
 
 
 @pytest.mark.parametrize("number, index", [(85, 0), (86, 1), (88, 0), (89, 1)])

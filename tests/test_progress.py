@@ -60,8 +60,10 @@ def test_summary_line_on_stderr_and_no_bar_when_piped(tmp_path):
                                        "--outdir", str(tmp_path)])
     assert result.exit_code == 0
     code_note = r"CODE DYNAMICS\(\) project2\.m: alrun ran the dynamics .*\n"  # issue 6
-    assert re.fullmatch(code_note + rf"alrun: 6 rows, 1 file \({re.escape(str(tmp_path))}/"
-                        r"project2\.1\); derived in \d+\.\d s, ran in \d+\.\d s\n", result.stderr)
+    folder = re.escape(str(tmp_path))
+    assert re.fullmatch(code_note + rf"alrun: 6 rows, 2 files \({folder}/project2\.1, "
+                        rf"{folder}/project2\.all\); derived in \d+\.\d s, ran in \d+\.\d s\n",
+                        result.stderr)
 
 
 def test_quiet_prints_nothing(tmp_path):

@@ -36,7 +36,7 @@ def test_table7_trials_from_one_command(tmp_path):
                         "q1 = 0.454561, q2 = 230.178")
     assert [line.split(":")[0] for line in lines] == [
         "TB=-10 TC=-10", "TB=-10 TC=-20", "TB=-20 TC=-10", "TB=-20 TC=-20"]
-    assert "alrun: 24 rows, 4 files" in result.stderr
+    assert "alrun: 24 rows, 5 files" in result.stderr  # with project2.all
 
 
 def test_trials_are_the_cartesian_product(project2):

@@ -144,7 +144,7 @@ def lower(model: Model, names: Names, order: str = "canonical") -> Lowered:
                    for i, e in enumerate(model.forcing)}
         entries.update(forcing)
         unknowns = [sp.Symbol(names.take(f"{names.of(u)}p")) for u in model.speeds]
-        solve = _solve(Solve(matrix, list(forcing), unknowns), "the mass matrix is singular")
+        solve = _solve(Solve(matrix, list(forcing), unknowns))
     steps, left = _cse([*kinematic, *entries.values()], order)
     k = len(kinematic)
     derivatives = Block([*steps, *zip(entries, left[k:])], left[:k])
@@ -231,7 +231,7 @@ def _named_matrix(lowered: sp.Matrix, names: Names) -> tuple[sp.Matrix, dict]:
     return matrix, entries
 
 
-def _solve(solve: Solve, singular: str) -> Solve:
+def _solve(solve: Solve, singular: str = "the mass matrix is singular") -> Solve:
     """``solve`` in closed form (adjugate / determinant) when it is small enough;
     ``singular`` says what a zero determinant means."""
     n = solve.matrix.rows

@@ -20,11 +20,12 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import UsageError
-from .table import format_table, read_table
+from .table import format_table, read_table, table_script
 
 
-def csv_text(filename: str, names: list, units: list, rows) -> str:
-    """A header row of names, then one row of numbers per printed time."""
+def csv_text(filename: str, names: list, units: list, rows, script: str | None = None) -> str:
+    """A header row of names, then one row of numbers per printed time (CSV has no room
+    for the units or the script: JSON and the ``.1`` keep them)."""
     stream = io.StringIO()
     writer = csv.writer(stream, lineterminator="\n")
     writer.writerow(names)
@@ -39,10 +40,12 @@ def read_csv(path) -> tuple[list, list, np.ndarray]:
     return names, [None] * len(names), np.array(rows, dtype=float).reshape(-1, len(names))
 
 
-def json_text(filename: str, names: list, units: list, rows) -> str:
-    """``{"file", "names", "units", "columns"}``, a column a line; not finite is null."""
+def json_text(filename: str, names: list, units: list, rows, script: str | None = None) -> str:
+    """``{"file", "names", "units", "columns"}`` (and ``"script"``, the script that made
+    it, when known), a column a line; not finite is null."""
     columns = np.asarray(rows, dtype=float).reshape(-1, len(names)).T
-    head = {"file": filename, "names": list(names), "units": list(units)}
+    head = {"file": filename, **({"script": script} if script else {}),
+            "names": list(names), "units": list(units)}
     fields = ", ".join(f"{json.dumps(key)}: {json.dumps(value)}" for key, value in head.items())
     lines = [json.dumps([x if math.isfinite(x) else None for x in map(float, column)],
                         allow_nan=False) for column in columns]
@@ -58,7 +61,7 @@ def read_json(path) -> tuple[list, list, np.ndarray]:
 @dataclass(frozen=True)
 class Format:
     suffix: str
-    write: Callable[[str, list, list, np.ndarray], str]
+    write: Callable[..., str]  # (filename, names, units, rows, script=None) -> text
     read: Callable[[Path], tuple]
 
 
@@ -76,6 +79,20 @@ def table_format(name: str) -> Format:
     except KeyError:
         raise UsageError(f"unknown table format {name!r}; use one of "
                          f"{', '.join(FORMATS)}") from None
+
+
+def json_script(path) -> str | None:
+    try:
+        script = json.loads(Path(path).read_text(encoding="utf-8")).get("script")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return script if isinstance(script, str) else None
+
+
+def written_by(path) -> str | None:
+    """The script that wrote the table at ``path``, as the table records it (CSV: None)."""
+    suffix = Path(path).suffix.lower()
+    return {".json": json_script, ".csv": lambda _: None}.get(suffix, table_script)(path)
 
 
 def read(path) -> tuple[list, list, np.ndarray]:

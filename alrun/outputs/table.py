@@ -35,10 +35,31 @@ def format_row(values) -> str:
     return "".join(CELL_FORMAT % v for v in values) + "\n"
 
 
-def format_table(filename: str, names: list, units: list, rows) -> str:
-    """The whole ``.1`` file as Autolev wrote it."""
+#: How the second line of alrun's tables names the script that made them.
+SCRIPT_LINE = "% SCRIPT: "
+
+
+def format_table(filename: str, names: list, units: list, rows, script: str | None = None) -> str:
+    """The whole ``.1`` file as Autolev wrote it; alrun names the ``script`` on the second
+    line (Autolev left it ``%``), so that a run can tell whose table it would replace."""
     body = "".join(format_row(r) for r in rows)
-    return f"% FILE: {filename}\n%\n{heading(names, units)}{body}"
+    second = f"{SCRIPT_LINE}{_one_line(script)}" if script else "%"
+    return f"% FILE: {filename}\n{second}\n{heading(names, units)}{body}"
+
+
+def _one_line(text: str) -> str:
+    return "".join(c if c.isprintable() else "?" for c in text)
+
+
+def table_script(path) -> str | None:
+    """The script an Autolev-format table at ``path`` names, if it names one."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as stream:
+            stream.readline()
+            second = stream.readline().rstrip("\n")
+    except OSError:
+        return None
+    return second[len(SCRIPT_LINE):] if second.startswith(SCRIPT_LINE) else None
 
 
 def write_atomic(path: Path, text: str | bytes) -> None:
