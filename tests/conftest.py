@@ -7,6 +7,9 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = ROOT / "tests" / "golden"
 PROJECT2 = ROOT / "examples" / "project2.al"
+#: What every run of project2.al warns: its UNITS give q1 two units (issue 15, item 5).
+PROJECT2_WARNING = (f"warning: {PROJECT2}:56:65: UNITS q1=rad/sec replaces q1=deg given "
+                    "before; q1 is in rad/sec (the last unit holds, as in Autolev)\n")
 
 
 @pytest.fixture(autouse=True, scope="session")

@@ -5,7 +5,7 @@ import re
 
 import numpy as np
 from click.testing import CliRunner
-from conftest import PROJECT2
+from conftest import PROJECT2, PROJECT2_WARNING
 
 from alrun.backends.simulate import resolve_inputs, run
 from alrun.cli import main
@@ -61,7 +61,7 @@ def test_summary_line_on_stderr_and_no_bar_when_piped(tmp_path):
     assert result.exit_code == 0
     code_note = r"CODE DYNAMICS\(\) project2\.m: alrun ran the dynamics .*\n"  # issue 6
     folder = re.escape(str(tmp_path))
-    assert re.fullmatch(code_note + rf"alrun: 6 rows, 2 files \({folder}/project2\.1, "
+    assert re.fullmatch(re.escape(PROJECT2_WARNING) + code_note + rf"alrun: 6 rows, 2 files \({folder}/project2\.1, "
                         rf"{folder}/project2\.all\); derived in \d+\.\d s, ran in \d+\.\d s\n",
                         result.stderr)
 
@@ -70,4 +70,5 @@ def test_quiet_prints_nothing(tmp_path):
     result = CliRunner().invoke(main, [str(PROJECT2), "--tfinal", "0.5", "--quiet",
                                        "--outdir", str(tmp_path)])
     assert result.exit_code == 0
-    assert result.stdout == result.stderr == ""
+    assert result.stdout == ""
+    assert result.stderr == PROJECT2_WARNING  # warnings are still said

@@ -5,7 +5,7 @@ import multiprocessing
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import GOLDEN, PROJECT2
+from conftest import GOLDEN, PROJECT2, PROJECT2_WARNING
 
 from alrun import sweep
 from alrun.api import Outputs
@@ -110,5 +110,5 @@ def test_failing_trial_from_the_command_line_exits_1(tmp_path):
     result = CliRunner().invoke(main, [str(PROJECT2), "--tfinal", "0.2", "--sweep",
                                        "INTEGSTP=0", "--outdir", str(tmp_path)])
     assert result.exit_code == 1
-    assert result.stderr == (f"{PROJECT2}: error: trial INTEGSTP=0: INTEGSTP must be "
-                             "positive, not 0\n")
+    assert result.stderr == PROJECT2_WARNING + (f"{PROJECT2}: error: trial INTEGSTP=0: "
+                                                "INTEGSTP must be positive, not 0\n")

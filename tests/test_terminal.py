@@ -120,3 +120,19 @@ def test_summary_counts_the_transcript_and_says_one_row(tmp_path):
     summary = result.stderr.splitlines()[-1]
     assert summary.startswith(f"alrun: 1 row, 2 files ({tmp_path / 'some_filename.1'}, "
                               f"{tmp_path / 'ruletest11.all'}); ")
+
+
+def test_units_that_contradict_are_warned_on_their_line_and_the_last_holds(tmp_path):
+    script = tmp_path / "units.al"
+    script.write_text(PENDULUM.format(L="L", m="m").replace(
+        "units q=deg, u=rad/sec", "units q=deg, u=rad/sec, q=rad, zz=kg"))
+    result = cli(tmp_path, "--quiet", script=script)
+    line = 22  # PENDULUM's UNITS line
+    assert result.stderr == (
+        f"warning: {script}:{line}:25: UNITS q=rad replaces q=deg given before; q is in rad "
+        "(the last unit holds, as in Autolev)\n"
+        f"warning: {script}:{line}:32: UNITS zz=kg: zz is not declared (yet), so the unit "
+        "labels nothing declared here\n")
+    _, units, rows = read_table(tmp_path / "units.1")
+    assert units == ["UNITS", "rad", "rad/sec"]
+    assert rows[0, 1] == 30.0  # q = 30 is now radians: not converted from degrees

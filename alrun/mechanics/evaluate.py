@@ -299,8 +299,20 @@ class Evaluator:
         self.echo(f"I_{body.name}_{ws.name_of(point)}>>", dyadic)
 
     def stmt_UnitsStatement(self, node: st.UnitsStatement) -> None:
-        for name, _loc, unit in node.items:
-            self.ws.units[name.lower()] = unit
+        """Record each unit (the last given wins, as in Autolev), warning on its line about
+        a name given two different units and a unit on a name not declared."""
+        ws = self.ws
+        for name, loc, unit in node.items:
+            key = name.lower()
+            before = ws.units.get(key)
+            if before is not None and before.lower() != unit.lower():
+                ws.note(f"{loc}: UNITS {name}={unit} replaces {ws.name_of(key)}={before} "
+                        f"given before; {name} is in {unit} (the last unit holds, as in "
+                        "Autolev)")
+            elif key != "t" and key not in ws.kinds and key not in ws.values:
+                ws.note(f"{loc}: UNITS {name}={unit}: {name} is not declared (yet), so "
+                        "the unit labels nothing declared here")
+            ws.units[key] = unit
 
     def stmt_InputStatement(self, node: st.InputStatement) -> None:
         for item in node.items:
