@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from .backends.simulate import Inputs, Run, resolve_inputs, run
+from .backends.simulate import Inputs, Run, input_key, resolve_inputs, run
 from .errors import AlrunError, UsageError
 from .language.diagnostics import did_you_mean, evaluation_guard
 from .model import Model
@@ -109,12 +109,35 @@ def check_overrides(model: Model, overrides: dict, option: str = "--set") -> dic
     return checked
 
 
-def simulate(model: Model, tfinal: float | None = None, **overrides) -> Run:
-    """Simulate ``model``; keyword arguments override INPUT values by name."""
+def simulate(model: Model, tfinal: float | None = None, times=None, **overrides) -> Run:
+    """Simulate ``model``; keyword arguments override INPUT values by name.
+
+    A constant may be given as a function of time (``TB=lambda t: -10 * t``).  ``times``
+    (an increasing array, as PyDy's ``odeint`` takes) gives the rows' times in place of
+    Autolev's PRINTINT rows; the integration starts at ``times[0]``.
+
+    >>> alrun.simulate(model, times=numpy.linspace(0, 1, 101), TB=numpy.sin)  # doctest: +SKIP
+    """
+    functions = {name: f for name, f in overrides.items() if callable(f)}
+    numbers = {name: v for name, v in overrides.items() if name not in functions}
     if tfinal is not None:
-        overrides["tfinal"] = tfinal
-    inputs = resolve_inputs(model, check_overrides(model, overrides))
-    return run(model, inputs)
+        numbers["tfinal"] = tfinal
+    inputs = resolve_inputs(model, check_overrides(model, numbers))
+    return run(model, inputs, times=times, functions=_functions_of_time(model, functions))
+
+
+def _functions_of_time(model: Model, functions: dict) -> dict:
+    """{parameter index: function of t}; only constants can vary so."""
+    check_overrides(model, dict.fromkeys(functions, 0.0))
+    keys = [input_key(p) for p in model.parameters]
+    indices = {}
+    for name, f in functions.items():
+        if name.lower() not in keys:
+            raise UsageError(f"{name}: only a constant of the equations can be given as a "
+                             f"function of time (the constants: "
+                             f"{', '.join(model.spelling.get(k, k) for k in keys)})")
+        indices[keys.index(name.lower())] = f
+    return indices
 
 
 def solve(model: Model, **overrides) -> Run:

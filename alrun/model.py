@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from html import escape
+from pathlib import Path
 
 import sympy as sp
 from sympy.physics.vector import dynamicsymbols
@@ -83,6 +85,66 @@ class Model:
         """Output column name -> the SymPy expression it prints, in OUTPUT order."""
         return {c.name: c.expr for c in self.columns}
 
+    def __repr__(self) -> str:
+        """One line (the default dataclass repr spells out every equation)."""
+        what = (f"{len(self.coordinates)} coordinates, {len(self.speeds)} speeds"
+                if self.algebraic is None else
+                f"CODE {self.algebraic[0].upper()} in {', '.join(map(_spelled, self.unknowns))}")
+        return (f"<Model {self.name} from {Path(self.path).name}: {what}, "
+                f"{len(self.parameters)} constants; outputs "
+                f"{', '.join(c.name for c in self.columns)}>")
+
+    def _repr_latex_(self) -> str:
+        """The equations, for a notebook (``$...$``)."""
+        return f"$\\displaystyle {equations_latex(self)}$"
+
+    def _repr_html_(self) -> str:
+        """The summary line, the equations and the input table with units, for a notebook."""
+        rows = "".join(f"<tr><td>{escape(name)}</td><td>{'' if value is None else value}</td>"
+                       f"<td>{escape(unit or '')}</td></tr>"
+                       for name, value, unit in self.input_table())
+        return (f"<div><p>{escape(repr(self))}</p><p>$${escape(equations_latex(self))}$$</p>"
+                "<table><thead><tr><th>input</th><th>value</th><th>unit</th></tr></thead>"
+                f"<tbody>{rows}</tbody></table></div>")
+
+    def input_table(self) -> list:
+        """(name, value, unit) for each input: those the equations need, then the others
+        (settings), in the script's units; None for a value the script does not give."""
+        keys = [_spelled(s).lower() for s in self.parameters + self.states + self.unknowns]
+        table = []
+        for key in dict.fromkeys([*keys, *self.inputs]):
+            value, unit = self.inputs.get(key, (None, None))
+            table.append((self.spelling.get(key, key),
+                          None if value is None else float(value), unit or self.units.get(key)))
+        return table
+
+
+#: Equations longer than this many LaTeX characters are not shown in a notebook.
+LATEX_LIMIT = 20_000
+
+
+def _spelled(thing) -> str:
+    return thing.name if thing.is_Symbol else thing.func.__name__
+
+
+def equations_latex(model: Model) -> str:
+    """The kinematical equations and ``MASS u' = FORCING`` (or the algebraic equations)
+    in LaTeX, with Autolev's dots for rates; a placeholder when they are too long."""
+    from sympy.physics.vector import vlatex
+
+    if model.algebraic is not None:
+        parts = [f"{vlatex(e)} = 0" for e in model.algebraic[1]]
+    else:
+        parts = [f"{vlatex(q.diff(TIME))} = {vlatex(e)}"
+                 for q, e in zip(model.coordinates, model.kindiffs)]
+        if model.has_dynamics:
+            rates = sp.Matrix([u.diff(TIME) for u in model.speeds])
+            parts.append(f"{vlatex(model.mass_matrix)} {vlatex(rates)} = {vlatex(model.forcing)}")
+    text = " \\\\ ".join(parts)
+    if len(text) > LATEX_LIMIT:
+        return f"\\text{{(the equations: {len(text)} characters of LaTeX, not shown)}}"
+    return f"\\begin{{gathered}}{text}\\end{{gathered}}" if len(parts) > 1 else text
+
 
 def degree_factor(unit: str | None) -> float:
     """Radians per input unit: ``deg`` (and ``deg/sec`` ...) convert, all else is as given."""
@@ -111,11 +173,21 @@ def build_model(ws: Workspace, name: str, source: str) -> Model:
     return Model(
         name=name, source=source, coordinates=coordinates, speeds=speeds, kindiffs=kindiffs,
         mass_matrix=mass_matrix, forcing=forcing, zero=zero, parameters=parameters,
-        inputs=dict(ws.inputs), units=dict(ws.units), columns=columns,
+        inputs=_inputs(ws), units=dict(ws.units), columns=columns,
         spelling=dict(ws.spelling), code_kind=ws.code[0] if ws.code else None,
         code_file=ws.code[1] if ws.code else None, notes=list(ws.notes),
         workspace=ws, constraints=constraints, algebraic=ws.algebraic,
     )
+
+
+def _inputs(ws: Workspace) -> dict:
+    """Each INPUT value with its unit: the INPUT statement's own, else the UNITS one's."""
+    return {key: (value, unit or ws.units.get(key)) for key, (value, unit) in ws.inputs.items()}
+
+
+def _inputs(ws: Workspace) -> dict:
+    """Each INPUT value with its unit: the INPUT statement's own, else the UNITS one's."""
+    return {key: (value, unit or ws.units.get(key)) for key, (value, unit) in ws.inputs.items()}
 
 
 def _equations(ws: Workspace, speeds: list):

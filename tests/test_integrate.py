@@ -81,12 +81,12 @@ def test_outputs_keep_numpys_inf_and_nan():
 ])
 def test_cli_reports_numeric_failures_without_a_traceback(tmp_path, overrides, message):
     from click.testing import CliRunner
-    from conftest import PROJECT2
+    from conftest import PROJECT2, PROJECT2_WARNING
 
     from alrun.cli import main
 
     result = CliRunner().invoke(main, [str(PROJECT2), "--quiet", "--tfinal", "0.2",
                                        "--outdir", str(tmp_path), *overrides])
     assert result.exit_code == 1
-    assert result.output.startswith(f"{PROJECT2}: {message}")
+    assert result.output.startswith(PROJECT2_WARNING + f"{PROJECT2}: {message}")
     assert "Traceback" not in result.output

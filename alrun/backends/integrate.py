@@ -30,8 +30,12 @@ class StepTooSmall(Exception):
 
 
 def integrate(fun, t0: float, y0: list, t1: float, rtol: float, atol: float,
-              max_step: float) -> tuple[float, list, int]:
-    """Integrate ``y' = fun(t, y)`` from ``t0`` to ``t1``: (t1, y(t1), evaluations)."""
+              max_step: float, visit=None) -> tuple[float, list, int]:
+    """Integrate ``y' = fun(t, y)`` from ``t0`` to ``t1``: (t1, y(t1), evaluations).
+
+    ``visit(t, y, derivative)``, if given, sees every accepted step's end (for dense
+    output: plots draw curves through the steps, not only the printed rows).
+    """
     calls = [0]
 
     def f(t, y):
@@ -46,6 +50,8 @@ def integrate(fun, t0: float, y0: list, t1: float, rtol: float, atol: float,
     while direction * (t - t1) < 0:
         t, y, derivative, h_abs = _step(f, t, y, derivative, h_abs, t1, max_step, direction,
                                         rtol, atol)
+        if visit is not None:
+            visit(t, y, derivative)
     return t, y, calls[0]
 
 

@@ -9,6 +9,7 @@ on plain floats (``integrate.py``; a test holds the two together).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -115,6 +116,7 @@ class Run:
     units: list
     rows: np.ndarray
     times: np.ndarray | None = None  # the driver loop's time at each row
+    curve: tuple | None = None  # (times, rows) between the rows too: run(..., dense=True)
 
     def column(self, name: str) -> np.ndarray:
         lowered = [n.lower() for n in self.names]
@@ -139,33 +141,114 @@ class Run:
         return self.times if self.times is not None else self.column("t")
 
     def to_pandas(self):
-        """The table as a ``pandas.DataFrame``, one column per output (needs pandas)."""
+        """The table as a ``pandas.DataFrame``, one column per output (needs pandas);
+        ``frame.attrs["units"]`` maps each column to its unit (None: none given)."""
         try:
             import pandas
         except ImportError:
             raise AlrunError("to_pandas() needs pandas: pip install pandas") from None
-        return pandas.DataFrame(self.rows, columns=self.names)
+        frame = pandas.DataFrame(self.rows, columns=self.names)
+        frame.attrs["units"] = dict(zip(self.names, self.units))
+        return frame
+
+    def __repr__(self) -> str:
+        """One line: the size, the columns and the time span."""
+        count = len(self.rows)
+        span = f"; t from {self.t[0]:g} to {self.t[-1]:g}" if count and self._timed() else ""
+        return (f"<Run: {count} row{'s' * (count != 1)} of {', '.join(self.names)}{span}>")
+
+    def _timed(self) -> bool:
+        return self.times is not None or "t" in [n.lower() for n in self.names]
+
+    #: Rows a notebook shows: this many from the start and as many from the end.
+    SHOWN = 5
+
+    def _repr_html_(self) -> str:
+        """The table with a units row, its first and last rows, for a notebook."""
+        from html import escape
+
+        def cells(values, tag="td"):
+            return "".join(f"<{tag}>{escape(str(v))}</{tag}>" for v in values)
+
+        count, shown = len(self.rows), self.SHOWN
+        picked = (list(range(count)) if count <= 2 * shown else
+                  [*range(shown), None, *range(count - shown, count)])
+        body = "".join(f"<tr>{cells(['...'] * len(self.names))}</tr>" if i is None else
+                       f"<tr>{cells(f'{v:.7g}' for v in self.rows[i])}</tr>" for i in picked)
+        head = (f"<tr>{cells(self.names, 'th')}</tr>"
+                f"<tr>{cells((u or '' for u in self.units), 'th')}</tr>")
+        return (f"<div><p>{escape(repr(self))}</p><table><thead>{head}</thead>"
+                f"<tbody>{body}</tbody></table></div>")
 
 
 def run(model: Model, inputs: Inputs, numeric: Numeric | None = None,
-        progress: Callable[[float], None] | None = None) -> Run:
+        progress: Callable[[float], None] | None = None, dense: bool = False,
+        times=None, functions: dict | None = None) -> Run:
     """Integrate ``model`` from ``inputs`` with Autolev's driver loop.
 
     ``progress``, if given, is called after every step with the fraction of the time
-    span done (0 to 1), for a progress bar.
+    span done (0 to 1), for a progress bar.  ``dense`` also keeps the outputs between
+    the rows (``Run.curve``: through every integrator step, for smooth plots).  ``times``
+    (increasing) replaces the PRINTINT rows by rows at those times, from ``times[0]``,
+    as PyDy's ``odeint`` grid does.  ``functions`` maps parameter indices to functions
+    of time that replace those parameters' values (an input torque ``TB(t)``).
     """
     if not model.has_dynamics:
         raise AlrunError("the script has no equations of motion to simulate (no KANE())")
     numeric = numeric or compile_model(model)
     s = inputs.settings
-    t0, tf, h = s["tinitial"], s["tfinal"], s["integstp"]
+    h = s["integstp"]
     if h <= 0:
         raise AlrunError(f"INTEGSTP must be positive, not {h:g}")
-    p, y, t = inputs.parameters, inputs.state.tolist(), t0
-    rows, times, counter = [], [], 0
+    if times is not None:
+        times = [float(t) for t in np.atleast_1d(np.asarray(times, dtype=float))]
+        if not times or any(b <= a for a, b in itertools.pairwise(times)):
+            raise AlrunError("times must be a non-empty, increasing sequence")
+    t0 = times[0] if times is not None else s["tinitial"]
+    derivative, outputs = _bound(numeric, inputs.parameters, functions or {})
+    y = inputs.state.tolist()
+    _check_finite(derivative, t0, y, inputs)
+    steps = [(t0, y, derivative(t0, y))] if dense else None
+    visit = (lambda t, y, f: steps.append((t, y, f))) if dense else None
 
+    def advance(t, y, t1):
+        try:
+            return integrate(derivative, t, y, t1, s["relerr"], s["abserr"], h, visit)[:2]
+        except StepTooSmall as error:
+            raise AlrunError(f"numerical integration failed: {error}") from None
+        except ARITHMETIC as error:  # Python floats raise where NumPy's give inf or nan
+            raise AlrunError(f"numerical integration failed after t = {t:g}: the numbers "
+                             f"overflowed or left the equations' domain ({error})") from None
+
+    if times is None:
+        rows, times = _autolev_loop(advance, outputs, t0, y, s, progress)
+    else:
+        rows = _sampled(advance, outputs, times, y, progress)
+    factors = numeric.factors
+    result = Run([c.name for c in model.columns], [c.unit for c in model.columns],
+                 np.array(rows) * factors, np.array(times))
+    if dense:
+        result.curve = _curve(steps, outputs, factors)
+    return result
+
+
+def _bound(numeric: Numeric, parameters: np.ndarray, functions: dict):
+    """``(derivative, outputs)`` for fixed parameters, or rebound at each time for those
+    given as functions of time."""
+    if not functions:
+        return numeric.bind(parameters)
+
+    def at(t):
+        p = parameters.copy()
+        for index, f in functions.items():
+            p[index] = float(f(t))
+        return numeric.bind(p)
+
+    return (lambda t, y: at(t)[0](t, y)), (lambda t, y: at(t)[1](t, y))
+
+
+def _check_finite(derivative, t0, y, inputs: Inputs) -> None:
     try:
-        derivative, outputs = numeric.bind(p)
         finite = bool(np.all(np.isfinite(derivative(t0, y))))
     except ARITHMETIC:  # plain floats raise where NumPy would give inf or nan
         finite = False
@@ -175,24 +258,58 @@ def run(model: Model, inputs: Inputs, numeric: Numeric | None = None,
                          + (f" ({', '.join(inputs.missing)} defaulted to 0.0)" if inputs.missing
                             else ""))
 
+
+def _autolev_loop(advance, outputs, t0, y, s, progress) -> tuple[list, list]:
+    """Autolev's rows: one at TINITIAL, one every PRINTINT steps of INTEGSTP, and TFINAL."""
+    tf, h, t = s["tfinal"], s["integstp"], t0
+    rows, times, counter = [], [], 0
     while True:
         if (tf >= t0 and t + 0.01 * h >= tf) or (tf <= t0 and t + 0.01 * h <= tf):
             counter = -1
         if counter <= 0.01:
-            rows.append(np.array(outputs(t, y), dtype=float) * numeric.factors)
+            rows.append(outputs(t, y))
             times.append(t)
             if counter == -1:
                 break
             counter = s["printint"]
-        try:
-            t, y, _ = integrate(derivative, t, y, t + h, s["relerr"], s["abserr"], h)
-        except StepTooSmall as error:
-            raise AlrunError(f"numerical integration failed: {error}") from None
-        except ARITHMETIC as error:  # Python floats raise where NumPy's give inf or nan
-            raise AlrunError(f"numerical integration failed after t = {t:g}: the numbers "
-                             f"overflowed or left the equations' domain ({error})") from None
+        t, y = advance(t, y, t + h)
         counter -= 1
         if progress is not None:
             progress(min((t - t0) / (tf - t0), 1.0))
-    return Run([c.name for c in model.columns], [c.unit for c in model.columns], np.array(rows),
-               np.array(times))
+    return rows, times
+
+
+def _sampled(advance, outputs, times: list, y, progress) -> list:
+    """A row at each of ``times``, integrating from one to the next."""
+    rows, t = [outputs(times[0], y)], times[0]
+    for t1 in times[1:]:
+        t, y = advance(t, y, t1)
+        rows.append(outputs(t, y))
+        if progress is not None:
+            progress((t - times[0]) / (times[-1] - times[0]))
+    return rows
+
+
+#: Points drawn in each integrator step of a dense curve.
+CURVE_POINTS = 8
+
+
+def _curve(steps: list, outputs, factors) -> tuple[np.ndarray, np.ndarray]:
+    """Times and output rows through every integrator step, ``CURVE_POINTS`` a step by
+    cubic Hermite interpolation of the state (its values and slopes at both ends:
+    fourth-order accurate, as the steps are), for curves that the PRINTINT rows alone
+    would draw as polygons."""
+    fractions = np.linspace(0.0, 1.0, CURVE_POINTS + 1)[1:]
+    h00, h10 = 2 * fractions**3 - 3 * fractions**2 + 1, fractions**3 - 2 * fractions**2 + fractions
+    h01, h11 = -2 * fractions**3 + 3 * fractions**2, fractions**3 - fractions**2
+    times, rows = [steps[0][0]], [outputs(steps[0][0], steps[0][1])]
+    for (ta, ya, fa), (tb, yb, fb) in itertools.pairwise(steps):
+        if tb == ta:
+            continue
+        step = tb - ta
+        ya, fa, yb, fb = (np.asarray(v, dtype=float) for v in (ya, fa, yb, fb))
+        for a, b, c, d, fraction in zip(h00, h10, h01, h11, fractions):
+            state = a * ya + b * step * fa + c * yb + d * step * fb
+            times.append(ta + fraction * step)
+            rows.append(outputs(times[-1], state.tolist()))
+    return np.array(times), np.array(rows, dtype=float) * factors
