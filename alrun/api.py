@@ -147,14 +147,16 @@ def solve(model: Model, **overrides) -> Run:
     return solve_equations(model, resolve_inputs(model, check_overrides(model, overrides)))
 
 
-def run_inputs(model: Model, inputs: Inputs, numeric=None, progress=None) -> Run:
+def run_inputs(model: Model, inputs: Inputs, numeric=None, progress=None,
+               dense: bool = False) -> Run:
     """What the script's CODE statement asks for: solve its equations, or simulate
-    (``progress(fraction)`` is called as the simulation advances)."""
+    (``progress(fraction)`` is called as the simulation advances; ``dense`` keeps the
+    curve between the rows, for plots)."""
     if model.algebraic is not None:
         from .backends.solve import solve as solve_equations
 
         return solve_equations(model, inputs)
-    return run(model, inputs, numeric, progress=progress)
+    return run(model, inputs, numeric, progress=progress, dense=dense)
 
 
 def code_note(model: Model, table: Path) -> str | None:
@@ -200,11 +202,13 @@ def script_path(model: Model) -> str | None:
 
 @dataclass(frozen=True)
 class Outputs:
-    """What to write for each run: the folder, the table format, and whether to plot."""
+    """What to write for each run: the folder, the table format, whether to plot and
+    the figures' format (png, pdf or svg)."""
 
     outdir: Path = Path(".")
     format: str = "autolev"
     plot: bool = False
+    plot_format: str = "png"
 
 
 def save(model: Model, result: Run, outputs: Outputs = Outputs(), stem: str | None = None,
@@ -220,7 +224,7 @@ def save(model: Model, result: Run, outputs: Outputs = Outputs(), stem: str | No
         from .outputs import plot
 
         drawn = plot.figures(model, result, script, changes)
-        files += plot.save(drawn, outputs.outdir, stem or model.name)
+        files += plot.save(drawn, outputs.outdir, stem or model.name, outputs.plot_format)
     return files
 
 

@@ -118,7 +118,7 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
         click.echo(f"warning: the configuration constraint {constraint} = 0 is {residual:g} "
                    "at the start; the run keeps that error", err=True)
     with LazyBar(100, "simulating", enabled=show_progress) as bar:
-        result = api.run_inputs(model, inputs, numeric, progress=bar.fraction)
+        result = api.run_inputs(model, inputs, numeric, progress=bar.fraction, dense=outputs.plot)
     files = api.save(model, result, outputs, script=script.name, changes=overrides, warn=_warn)
     note = api.code_note(model, files[0])
     if note and not quiet:
@@ -142,7 +142,13 @@ def _sweep(model, overrides, sweeps, jobs, outputs, script, quiet, show_progress
     if not quiet:
         for finished in done:
             click.echo(sweep.summary(model, finished))
-    return [f for d in done for f in d.files], sum(d.rows for d in done)
+    files = [f for d in done for f in d.files]
+    if outputs.plot:
+        from .outputs import plot
+
+        drawn = plot.overlays(model, [(d.trial.describe(), d.run) for d in done], script.name)
+        files += plot.save(drawn, outputs.outdir, model.name, outputs.plot_format)
+    return files, sum(d.rows for d in done)
 
 
 def _transcript(model, script, outdir, show: bool):
@@ -201,6 +207,8 @@ def _warn_missing(names, strict: bool = False) -> None:
 @click.option("--plot", is_flag=True,
               help="Also write PNG plots: coordinates, speeds, outputs, NAME_x/NAME_y paths "
                    "(needs matplotlib: pip install 'alrun[plot]').")
+@click.option("--plot-format", type=click.Choice(["png", "pdf", "svg"], case_sensitive=False),
+              help="The figures' format (implies --plot)  [default: png]")
 @click.option("--outdir", type=click.Path(file_okay=False, path_type=Path), default=Path("."),
               show_default=True, help="Folder for the output files.")
 @click.option("--quiet", "-q", is_flag=True,
@@ -218,8 +226,8 @@ def _warn_missing(names, strict: bool = False) -> None:
 @click.option("--no-cache", is_flag=True,
               help="Derive the model afresh and do not store it (see ALRUN_CACHE_DIR).")
 @click.version_option(__version__, prog_name="alrun")
-def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, quiet, printed,
-         show_transcript, emit, strict, debug, no_cache):
+def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, plot_format, outdir, quiet,
+         printed, show_transcript, emit, strict, debug, no_cache):
     """Run the Autolev script SCRIPT and write its output table.
 
     \b
@@ -260,6 +268,7 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
         if emit is not None:
             _emit(model, overrides, sweeps, emit, outdir)
             return
+        plot = plot or plot_format is not None
         if plot:
             from .outputs.plot import require_matplotlib
 
@@ -267,7 +276,7 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
         api.check_overrides(model, overrides)  # usage errors before any file is written
         transcript = _transcript(model, script, outdir, show_transcript)
         derived = time.perf_counter()
-        outputs = api.Outputs(outdir, table_format.lower(), plot)
+        outputs = api.Outputs(outdir, table_format.lower(), plot, (plot_format or "png").lower())
         show_progress = not quiet  # the bar is on stderr: shown when that is a terminal
         if sweeps:
             files, rows = _sweep(model, overrides, sweeps, jobs, outputs, script, quiet,

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 from .api import Outputs, check_overrides, save
 from .backends.numeric import Numeric, compile_model
-from .backends.simulate import resolve_inputs, run
+from .backends.simulate import Run, resolve_inputs, run
 from .errors import AlrunError
 from .model import TIME, Model
 
@@ -52,6 +52,7 @@ class Done:
     rows: int
     last: dict  # column name -> value at the final time
     seconds: float
+    run: Run | None = None  # the run itself, when plotting (for the sweep's overlays)
 
 
 def _text(value) -> str:
@@ -88,13 +89,14 @@ class _Worker:
         start = time.perf_counter()
         try:
             inputs = resolve_inputs(self.model, check_overrides(self.model, trial.overrides))
-            result = run(self.model, inputs, self.numeric)
+            result = run(self.model, inputs, self.numeric, dense=self.outputs.plot)
             changes = {**trial.overrides, **trial.values}
             files = save(self.model, result, self.outputs, trial.stem, self.script, changes)
         except AlrunError as error:
             raise type(error)(f"trial {trial.describe()}: {error.message}", error.loc) from None
         last = dict(zip(result.names, result.rows[-1].tolist()))
-        return Done(trial, files, len(result.rows), last, time.perf_counter() - start)
+        return Done(trial, files, len(result.rows), last, time.perf_counter() - start,
+                    result if self.outputs.plot else None)
 
 
 _worker: _Worker | None = None  # the worker of this process, in a pool

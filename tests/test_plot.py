@@ -101,3 +101,60 @@ def test_plot_without_matplotlib_is_a_usage_error(tmp_path, monkeypatch):
     assert result.exit_code == 2
     assert "--plot needs matplotlib: pip install 'alrun[plot]'" in result.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_curves_follow_the_integrator_between_the_rows(project2, matplotlib):
+    """Dense output: the drawn curve passes through the solution between PRINTINT rows."""
+    result = api.run_inputs(project2, api.resolve_inputs(project2, {"tfinal": 0.5}), dense=True)
+    drawn = plot.figures(project2, result)
+    rows_line, curve_line = drawn["coordinates"].axes[1].lines
+    t_rows, _ = rows_line.get_data()
+    t_curve, q2_curve = curve_line.get_data()
+    assert len(t_rows) == 6 and len(t_curve) > 6 * 8
+    exact = api.simulate(project2, times=t_curve)  # integrated to each time itself
+    np.testing.assert_allclose(q2_curve, exact.column("q2"), rtol=1e-4, atol=1e-4)
+    assert rows_line.get_linestyle() == "None" and rows_line.get_marker() == "o"
+
+
+@pytest.mark.parametrize("fmt, signature", [("pdf", b"%PDF-"), ("svg", b"<?xml")])
+def test_plot_format_writes_pdf_or_svg(tmp_path, matplotlib, fmt, signature):
+    result = CliRunner().invoke(main, [str(PROJECT2), "--tfinal", "0.2", "--quiet",
+                                       "--plot-format", fmt, "--outdir", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    figures = sorted(p.name for p in tmp_path.glob(f"*.{fmt}"))
+    assert figures == sorted(f"project2_{g}.{fmt}" for g in GROUPS)
+    assert (tmp_path / f"project2_coordinates.{fmt}").read_bytes().startswith(signature)
+    assert not list(tmp_path.glob("*.png"))
+
+
+def test_sweep_draws_one_overlay_per_group(tmp_path, matplotlib):
+    result = CliRunner().invoke(main, [str(PROJECT2), "--tfinal", "0.5", "--quiet", "--plot",
+                                       "--sweep", "TB=-10,-20", "--jobs", "1",
+                                       "--outdir", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    for group in ("coordinates", "speeds", "outputs"):
+        assert (tmp_path / f"project2_sweep_{group}.png").exists()
+    project2 = api.load(PROJECT2)
+    trials = [(f"TB={tb}", api.run_inputs(
+        project2, api.resolve_inputs(project2, {"tfinal": 0.5, "tb": tb}), dense=True))
+        for tb in (-10, -20)]
+    drawn = plot.overlays(project2, trials, "project2.al")
+    assert list(drawn) == ["sweep_coordinates", "sweep_speeds", "sweep_outputs"]
+    ax = drawn["sweep_coordinates"].axes[0]
+    assert [line.get_label() for line in ax.lines] == ["TB=-10", "TB=-20"]
+    for line, (_, run) in zip(ax.lines, trials):
+        np.testing.assert_allclose(line.get_ydata(), run.curve[1][:, 1])
+    assert drawn["sweep_coordinates"].get_suptitle() == "project2.al: coordinates, 2 trials"
+
+
+def test_every_unit_the_script_gives_labels_its_axis(tmp_path, matplotlib):
+    from test_emit import PENDULUM
+
+    script = tmp_path / "pendulum.al"
+    script.write_text(PENDULUM.format(L="L", m="m").replace("units q=deg, u=rad/sec",
+                                                            "units q=deg, u=rad/sec, t=s"))
+    model = api.load(script)
+    drawn = plot.figures(model, api.simulate(model))
+    assert [ax.get_ylabel() for ax in drawn["coordinates"].axes] == ["q (deg)"]
+    assert [ax.get_ylabel() for ax in drawn["speeds"].axes] == ["u (rad/sec)"]
+    assert drawn["speeds"].axes[-1].get_xlabel() == "t (s)"

@@ -3,7 +3,11 @@
 ``figures`` draws each group on its own ``matplotlib.figure.Figure`` (no pyplot, so no
 global state and no display: PNGs are drawn by Agg) and returns them by group name, so
 a notebook can show them and tests can read the plotted data back from
-``figure.axes[i].lines[0]``.  ``save`` writes them as ``<stem>_<group>.png``.
+``figure.axes[i].lines``: ``lines[0]`` the table's rows; for a run made with
+``dense=True`` they are dots, and the curve through every integrator step (smooth
+where PRINTINT rows alone would draw a polygon) is the last line.  ``save`` writes them
+as ``<stem>_<group>.<format>`` (PNG, PDF or SVG).  ``overlays`` draws a sweep's trials
+on one figure per group, one line per trial, labelled by its values.
 
 Groups: ``coordinates`` and ``speeds`` (the output columns that are generalized
 coordinates or speeds), ``outputs`` (every other column but time), and ``<NAME>_path``
@@ -86,22 +90,24 @@ def figures(model: Model, result: Run, script: str = "", changes: dict | None = 
     Figure = require_matplotlib()
     script = script or model.name
     drawn = {}
-    time_label = label("t", model.unit_of("t"))
+    curve = result.curve
+    style = "o" if curve is not None else "-"
     for group, indices in groups(model).items():
-        figure = Figure(figsize=(WIDTH, 1.0 + ROW_HEIGHT * len(indices)), layout="constrained")
-        axes = figure.subplots(len(indices), 1, sharex=True, squeeze=False)[:, 0]
+        axes, figure = _stacked(Figure, model, len(indices))
         for ax, index in zip(axes, indices):
-            ax.plot(result.t, result.rows[:, index])
+            ax.plot(result.t, result.rows[:, index], style, markersize=3)
+            if curve is not None:
+                ax.plot(curve[0], curve[1][:, index], "-", color="C0")
             ax.set_ylabel(label(result.names[index], result.units[index]))
-            ax.grid(True, alpha=0.3)
-        axes[-1].set_xlabel(time_label)
         figure.suptitle(title(script, group, changes))
         drawn[group] = figure
     for base, (ix, iy) in paths(result.names).items():
         figure = Figure(figsize=(WIDTH, WIDTH * 0.8), layout="constrained")
         ax = figure.subplots()
-        ax.plot(result.rows[:, ix], result.rows[:, iy])
+        ax.plot(result.rows[:, ix], result.rows[:, iy], style, markersize=3)
         ax.plot(result.rows[:1, ix], result.rows[:1, iy], "o", label=f"t = {result.t[0]:g}")
+        if curve is not None:
+            ax.plot(curve[1][:, ix], curve[1][:, iy], "-", color="C0")
         ax.set_xlabel(label(result.names[ix], result.units[ix]))
         ax.set_ylabel(label(result.names[iy], result.units[iy]))
         ax.set_aspect("equal", adjustable="datalim")
@@ -112,13 +118,50 @@ def figures(model: Model, result: Run, script: str = "", changes: dict | None = 
     return drawn
 
 
-def save(drawn: dict, outdir, stem: str) -> list:
-    """Write each figure to ``<outdir>/<stem>_<group>.png`` atomically; returns the paths."""
+def _stacked(Figure, model: Model, count: int):
+    """A figure of ``count`` time plots sharing the time axis (labelled with its unit)."""
+    figure = Figure(figsize=(WIDTH, 1.0 + ROW_HEIGHT * count), layout="constrained")
+    axes = figure.subplots(count, 1, sharex=True, squeeze=False)[:, 0]
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel(label("t", model.unit_of("t")))
+    return axes, figure
+
+
+def overlays(model: Model, trials: list, script: str = "") -> dict:
+    """A sweep's trials compared: group -> figure with one line per trial in each time
+    plot, the legend giving each trial's values.  ``trials`` is [(label, Run)]."""
+    Figure = require_matplotlib()
+    script = script or model.name
+    drawn = {}
+    for group, indices in groups(model).items():
+        axes, figure = _stacked(Figure, model, len(indices))
+        for ax, index in zip(axes, indices):
+            for name, result in trials:
+                t, rows = result.curve if result.curve is not None else (result.t, result.rows)
+                ax.plot(t, rows[:, index], label=name)
+            ax.set_ylabel(label(trials[0][1].names[index], trials[0][1].units[index]))
+        axes[0].legend(loc="best", fontsize="small")
+        figure.suptitle(title(script, f"{group}, {len(trials)} trials"))
+        drawn[f"sweep_{group}"] = figure
+    return drawn
+
+
+#: No dates in the files, so that the same run gives the same bytes.
+_METADATA = {"png": {"Software": None}, "pdf": {"CreationDate": None}, "svg": {"Date": None}}
+#: The figure formats ``save`` writes (matplotlib's names, also the file suffixes).
+FORMATS = ("png", "pdf", "svg")
+
+
+def save(drawn: dict, outdir, stem: str, format: str = "png") -> list:
+    """Write each figure to ``<outdir>/<stem>_<group>.<format>`` atomically; the paths."""
+    if format not in FORMATS:
+        raise UsageError(f"--plot-format {format}: use one of {', '.join(FORMATS)}")
     written = []
     for group, figure in drawn.items():
         buffer = io.BytesIO()
-        figure.savefig(buffer, format="png", dpi=DPI)
-        path = Path(outdir) / f"{stem}_{group}.png"
+        figure.savefig(buffer, format=format, dpi=DPI, metadata=_METADATA[format])
+        path = Path(outdir) / f"{stem}_{group}.{format}"
         write_atomic(path, buffer.getvalue())
         written.append(path)
     return written
