@@ -35,9 +35,15 @@ def unsupported(word: str, loc: Location) -> AlrunError:
 
 def did_you_mean(word: str, candidates) -> str:
     """``" (did you mean SIN?)"`` for the closest candidate, or ``""``."""
+    close = closest(word, candidates)
+    return f" (did you mean {close}?)" if close else ""
+
+
+def closest(word: str, candidates) -> str | None:
+    """The candidate nearest to ``word`` (ignoring case), if one is near enough."""
     spelled = {c.lower(): c for c in candidates}
     close = difflib.get_close_matches(word.lower(), list(spelled), n=1, cutoff=0.6)
-    return f" (did you mean {spelled[close[0]]}?)" if close else ""
+    return spelled[close[0]] if close else None
 
 
 def unknown_function(name: str, loc: Location, kind_of=None, known=()) -> AlrunError:

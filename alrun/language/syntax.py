@@ -265,14 +265,25 @@ def _syntax_error(error: UnexpectedInput, text: str, path: str) -> AlrunError:
     misspelled = _misspelled_command(word, text, offset, path)
     if misspelled is not None:
         return misspelled
-    expected = _expected_words(_accepted(error))
+    accepted = _accepted(error)
+    expected = _expected_words(accepted)
     after = _previous_char(text, scan.start, offset) if at_end else ""
     where = f" after {after!r}" if after in OPERATOR_CHARS else ""
     if where and expected:
         return AlrunError(f"expected {expected}{where}", loc)
     if not expected:
         return AlrunError(f"unexpected {seen}{where}", loc)
-    return AlrunError(f"unexpected {seen}{where}; expected {expected}", loc)
+    return AlrunError(f"unexpected {seen}{where}; expected {expected}"
+                      f"{_run_together(token, accepted, at_end)}", loc)
+
+
+def _run_together(token, accepted: set, at_end: bool) -> str:
+    """The hint for two statements on one line (``q1' = u1  q2' = u2``): the line could
+    have ended, and a name or a keyword starts the next statement."""
+    if at_end or not accepted & {"_NL", "$END"}:
+        return ""
+    starts = token.type in {"NAME", "VECTOR", "DYADIC"} or _is_keyword(str(token))
+    return " (missing ';' or a line break between two statements?)" if starts else ""
 
 
 CLOSING = {closer: opener for opener, closer in diagnostics.CLOSERS.items()}

@@ -58,6 +58,15 @@ class _Exit(Exception):
     """EXIT: stop reading the script."""
 
 
+def _operand(node, side: str) -> str:
+    """An operand as the user wrote it when it is a name (``N1>``), else by its side."""
+    if isinstance(node, st.Name):
+        return node.name + "'" * node.primes
+    if isinstance(node, st.VectorName):
+        return f"{node.name}>"
+    return f"the {side} side (from column {node.loc.column})"
+
+
 class Evaluator:
     """Runs statements against a ``Workspace`` and collects ``results``."""
 
@@ -215,6 +224,7 @@ class Evaluator:
             if target.name == "0" or self._unit_vector(target.name) is not None:
                 raise AlrunError(f"{target.name}> cannot be assigned", target.loc)
             ws.values[target.name.lower() + ">"] = value
+            ws.spelling.setdefault(target.name.lower() + ">", target.name + ">")
         else:
             prefix, a, b = reserved
             if prefix == "p":
@@ -414,7 +424,10 @@ class Evaluator:
             return table.get(load[1], Vector(0))
         reserved = ws.reserved(node.name)
         if reserved is None:
-            raise AlrunError(f"{node.name}> is not defined", node.loc)
+            vectors = [ws.spelling.get(k, k) for k in ws.values
+                       if k.endswith(">") and not k.endswith(">>")]
+            raise AlrunError(f"{node.name}> is not defined"
+                             f"{diagnostics.did_you_mean(node.name + '>', vectors)}", node.loc)
         prefix, a, b = reserved
         lookup = {
             "p": kin.position, "v": kin.velocity, "a": kin.acceleration,
@@ -441,7 +454,7 @@ class Evaluator:
     def expr_BinOp(self, node: st.BinOp):
         left, right = self.expr(node.left), self.expr(node.right)
         if node.op in "+-":
-            return self._add(left, right, node.op, node.loc)
+            return self._add(left, right, node.op, node.loc, (node.left, node.right))
         kinds = kind_of(left), kind_of(right)
         if node.op == "*":
             if kinds == ("vector", "vector"):
@@ -454,10 +467,16 @@ class Evaluator:
             return left**right
         raise AlrunError(f"cannot use '{node.op}' on a {kinds[0]} and a {kinds[1]}", node.loc)
 
-    def _add(self, left, right, op: str, loc):
+    def _add(self, left, right, op: str, loc, operands=None):
+        """``left op right`` for two values of one kind; ``operands`` (their nodes) name
+        which side is which kind when they differ."""
         kinds = kind_of(left), kind_of(right)
         if kinds[0] != kinds[1]:
-            raise AlrunError(f"cannot add a {kinds[0]} and a {kinds[1]}", loc)
+            which = ""
+            if operands is not None:
+                which = ": " + ", ".join(f"{_operand(n, side)} is a {k}" for n, side, k in
+                                         zip(operands, ("left", "right"), kinds))
+            raise AlrunError(f"cannot add a {kinds[0]} and a {kinds[1]}{which}", loc)
         return left + right if op == "+" else left - right
 
     def expr_Matrix(self, node: st.Matrix):

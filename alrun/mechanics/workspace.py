@@ -14,6 +14,7 @@ import sympy as sp
 from sympy.physics.vector import ReferenceFrame, dynamicsymbols
 
 from ..errors import AlrunError
+from ..language.diagnostics import closest
 from .frames import Frame
 
 TIME = dynamicsymbols._t
@@ -165,7 +166,11 @@ class Workspace:
         """Why ``name`` is not a ``wanted`` ("frame", "point", "body", "particle")."""
         kind = self.kind(name)
         if kind is None:
-            return f"{name} is not declared (declare it with {DECLARED_BY[wanted]} {name})"
+            places = [self.spelling.get(key, key) for key, found in self.places.items()
+                      if found == (FRAME if wanted == "frame" else POINT)]
+            close = closest(name, places) if wanted in ("frame", "point") else None
+            return (f"{name} is not declared ({f'did you mean {close}? or ' if close else ''}"
+                    f"declare it with {DECLARED_BY[wanted]} {name})")
         return f"{name} is a {kind}, not a {wanted}"
 
     def reserved(self, name: str):
