@@ -109,12 +109,14 @@ def check_overrides(model: Model, overrides: dict, option: str = "--set") -> dic
     return checked
 
 
-def simulate(model: Model, tfinal: float | None = None, times=None, **overrides) -> Run:
+def simulate(model: Model, tfinal: float | None = None, times=None, dense: bool = False,
+             **overrides) -> Run:
     """Simulate ``model``; keyword arguments override INPUT values by name.
 
     A constant may be given as a function of time (``TB=lambda t: -10 * t``).  ``times``
     (an increasing array, as PyDy's ``odeint`` takes) gives the rows' times in place of
-    Autolev's PRINTINT rows; the integration starts at ``times[0]``.
+    Autolev's PRINTINT rows; the integration starts at ``times[0]``.  ``dense`` keeps the
+    curve through every step too (``Run.curve``), for smooth plots.
 
     >>> alrun.simulate(model, times=numpy.linspace(0, 1, 101), TB=numpy.sin)  # doctest: +SKIP
     """
@@ -123,7 +125,8 @@ def simulate(model: Model, tfinal: float | None = None, times=None, **overrides)
     if tfinal is not None:
         numbers["tfinal"] = tfinal
     inputs = resolve_inputs(model, check_overrides(model, numbers))
-    return run(model, inputs, times=times, functions=_functions_of_time(model, functions))
+    return run(model, inputs, times=times, functions=_functions_of_time(model, functions),
+               dense=dense)
 
 
 def _functions_of_time(model: Model, functions: dict) -> dict:

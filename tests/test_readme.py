@@ -1,0 +1,87 @@
+"""The README's "Coming from MATLAB", "Coming from SymPy/PyDy" and "In a notebook"
+sections work as written: each code block is run, in a fresh folder holding the
+project's ``examples/``, as a user would paste it."""
+
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import ROOT
+
+from alrun.outputs.table import read_table
+
+SECTIONS = ["Coming from MATLAB", "Coming from SymPy/PyDy", "In a notebook"]
+
+
+def blocks(section: str) -> list:
+    """(language, code) of each fenced block under the ``## section`` heading."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start = text.index(f"\n## {section}\n")
+    end = text.find("\n## ", start + 1)
+    body = text[start:end if end > 0 else None]
+    return re.findall(r"```(\w+)\n(.*?)```", body, flags=re.DOTALL)
+
+
+@pytest.fixture
+def folder(tmp_path):
+    shutil.copytree(ROOT / "examples", tmp_path / "examples")
+    return tmp_path
+
+
+def run_block(language: str, code: str, folder: Path):
+    """Each shell line as a command (``alrun`` is this Python's), or the Python block."""
+    alrun = str(Path(sys.executable).parent / "alrun")
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    if language == "python":
+        return [subprocess.run([sys.executable, "-c", code], cwd=folder, env=env,
+                               capture_output=True, text=True, timeout=300, check=False)]
+    done = []
+    for line in code.splitlines():
+        words = shlex.split(line, comments=True)
+        if not words:
+            continue
+        if words[0] == "octave-cli" and shutil.which("octave-cli") is None:
+            pytest.skip("GNU Octave (octave-cli) is not installed: apt-get install octave")
+        if words[0] == "alrun":
+            words[0] = alrun
+        done.append(subprocess.run(words, cwd=folder, env=env, capture_output=True,
+                                   text=True, timeout=300, check=False))
+    return done
+
+
+@pytest.mark.parametrize("section", SECTIONS)
+def test_the_sections_have_code(section):
+    assert blocks(section)
+
+
+def test_coming_from_matlab_runs_as_written(folder):
+    for language, code in blocks("Coming from MATLAB"):
+        for done in run_block(language, code, folder):
+            assert done.returncode == 0, done.stderr
+    assert (folder / "project2.m").exists()
+    names, _, rows = read_table(folder / "project2.1")
+    assert names[:3] == ["t", "q1", "q2"] and rows[-1, 0] == 0.5
+
+
+def test_coming_from_sympy_runs_as_written(folder):
+    (language, code), = blocks("Coming from SymPy/PyDy")
+    done, = run_block(language, code, folder)
+    assert done.returncode == 0, done.stderr
+    q2, t = map(float, done.stdout.splitlines()[-1].split())
+    assert t == 0.5 and 60 < q2 < 80  # q2 in degrees at 0.5 s with a ramping TB
+
+
+def test_in_a_notebook_runs_as_written(folder):
+    (language, code), = blocks("In a notebook")
+    done, = run_block(language, code, folder)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith("<Model project2 from project2.al: 2 coordinates")
+    assert lines[1] == "<Run: 6 rows of t, q1, q2, u1, u2, R_OE_x, R_OE_y; t from 0 to 0.5>"
+    assert lines[2] == "deg"
+    assert lines[3] == "['R_OE_path', 'coordinates', 'outputs', 'speeds']"
