@@ -63,7 +63,7 @@ def test_equations_are_sympy_and_consistent(project2):
 
 
 def test_inputs_outputs_and_results(project2):
-    assert project2.inputs["tb"] == (1, None)
+    assert project2.inputs["tb"] == (1, "N*m")  # the UNITS statement's unit
     assert project2.inputs["g"][0] == sp.Rational(981, 100)
     assert list(project2.outputs) == ["t", "q1", "q2", "u1", "u2", "R_OE_x", "R_OE_y"]
     assert project2.outputs["q2"] == project2.coordinates[1]

@@ -295,7 +295,7 @@ def test_transcript_option_prints_it(tmp_path, project2_all):
     result = CliRunner().invoke(main, [str(PROJECT2), "--outdir", str(tmp_path), "--quiet",
                                        "--tfinal", "0.1", "--transcript"])
     assert result.exit_code == 0, result.output
-    assert result.output.startswith(project2_all)
+    assert result.stdout.startswith(project2_all)
 
 
 def test_a_usage_error_writes_no_transcript(tmp_path):

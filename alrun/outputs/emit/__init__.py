@@ -11,7 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from ...errors import UsageError
-from . import matlab, python
+from . import c, matlab, python
 
 
 @dataclass(frozen=True)
@@ -23,6 +23,7 @@ class Backend:
 
 
 BACKENDS = {
+    "c": Backend(".c", c.emit),
     "m": Backend(".m", matlab.emit),
     "py": Backend(".py", python.emit),
 }
