@@ -219,7 +219,8 @@ def _warn_missing(names, strict: bool = False) -> None:
 @click.option("--transcript", "show_transcript", is_flag=True,
               help="Also print the Autolev transcript (FILE.all) on stdout.")
 @click.option("--emit", metavar="LANG", help="Write a standalone program instead of running: "
-              "py (NumPy/SciPy) or m (MATLAB/Octave); --set/--tfinal become its defaults.")
+              "py (NumPy/SciPy), m (MATLAB/Octave) or c (C99); --set/--tfinal become its "
+              "defaults.")
 @click.option("--strict", is_flag=True,
               help="Refuse to run when a constant or initial value has no INPUT value.")
 @click.option("--debug", is_flag=True, help="Show Python tracebacks (for bug reports).")
@@ -237,6 +238,7 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, plot_forma
       alrun examples/project2.al --tfinal 0.5 --sweep TB=-10,-20 --sweep TC=-10,-20 --plot
       alrun examples/project2.al --format csv --quiet
       alrun examples/project2.al --emit py
+      alrun examples/project2.al --emit m
 
     \b
     Shell completion (bash; zsh and fish likewise):

@@ -177,3 +177,26 @@ def test_script_without_equations_is_refused(tmp_path):
     model = api.loads("CONSTANTS a, b\nx = a + b\n", str(tmp_path / "algebra.al"))
     with pytest.raises(AlrunError, match="the script has no equations to emit"):
         api.emit(model, "m")
+
+
+@needs_octave
+@pytest.mark.skipif(not CORPUS.exists(), reason="../shared/corpus is absent")
+@pytest.mark.parametrize("path", sorted(CORPUS.glob("*.al")), ids=lambda p: p.name)
+def test_corpus_programs_reproduce_alruns_table_in_octave(path, tmp_path):
+    """One second of each dynamics script (the chaotic pendulum's integrators part ways
+    later), CODE ALGEBRAIC exactly; CODE NONLINEAR's root is checked above."""
+    model = api.load(path)
+    if model.algebraic is None and not model.has_dynamics:
+        return
+    if model.algebraic is not None and model.algebraic[0] == "nonlinear":
+        return
+    overrides = {} if model.algebraic else {"tfinal": 1.0}
+    try:
+        expected = api.run_inputs(model, api.resolve_inputs(model, overrides))
+    except AlrunError:
+        pytest.skip(f"alrun does not run {path.name} with its INPUT values")
+    program = api.write_program(model, "m", overrides, outdir=tmp_path)
+    octave(tmp_path, f"{program.stem}('-quiet')")
+    names, _, rows = read_table(tmp_path / f"{model.name}.1")
+    assert names == expected.names
+    np.testing.assert_allclose(rows, expected.rows, rtol=1e-5, atol=1e-6)

@@ -145,8 +145,9 @@ def _table(model: Model) -> str:
 
 
 def _assign_text(name: str, text: str) -> list:
-    """``name = [...]`` of ``text``, one source line per line of the text."""
-    pieces = [_string(line) for line in text.splitlines(keepends=True)]
+    """``name = [...]`` of ``text``, a source line per 60 characters of a line."""
+    pieces = [_string(line[i:i + 60]) for line in text.splitlines(keepends=True)
+              for i in range(0, len(line), 60)]
     if len(pieces) == 1:
         return [f"{name} = {pieces[0]};"]
     return [f"{name} = [{pieces[0]}, ...", *(f"{INDENT}{p}, ..." for p in pieces[1:-1]),
