@@ -163,13 +163,21 @@ def run_inputs(model: Model, inputs: Inputs, numeric=None, progress=None,
 
 
 def code_note(model: Model, table: Path) -> str | None:
-    """What became of the script's CODE statement: alrun writes no MATLAB, C or Fortran
-    program (whatever the extension), it runs the dynamics itself and writes the table."""
+    """What became of the script's CODE statement: alrun runs the dynamics itself and
+    writes the table; for a ``.m``, ``.c`` or ``.py`` file it says which ``--emit``
+    writes that program."""
     if model.code_file is None:
         return None
     did = "solved the equations" if model.algebraic else "ran the dynamics"
+    suffix = Path(model.code_file.replace("\\", "/")).suffix.lower().lstrip(".")
+    emit = f" (--emit {suffix} writes it)" if suffix in EMITTED else ""
     return (f"CODE {model.code_kind.upper()}() {model.code_file}: alrun {did} with its Python "
-            f"back end instead of writing {model.code_file}, and wrote {table}")
+            f"back end instead of writing {model.code_file}{emit}, and wrote {table}")
+
+
+#: The languages of ``--emit`` (``outputs/emit``'s back ends), named here to keep the
+#: run path free of that import.
+EMITTED = ("c", "m", "py")
 
 
 def write_table(model: Model, result: Run, outdir=".", format: str = "autolev",

@@ -148,3 +148,9 @@ def test_strings_are_c_literals(text, literal):
 
 def test_comments_cannot_be_closed_by_a_file_name():
     assert c._comment_safe("a*/b\n") == "a*_/b?"
+
+
+def test_every_back_end_the_cli_suggests_exists():
+    from alrun.outputs.emit import BACKENDS
+
+    assert sorted(BACKENDS) == sorted(api.EMITTED)

@@ -3,7 +3,8 @@
 The inputs (constants, initial values, integrator settings) with the values the
 program starts from and the unit of each, the inputs to convert from degrees, and the
 output table's file name and heading: facts about the model that each printer
-(``python.py``, ``matlab.py``) only spells.  Long statements are broken by ``fill``.
+(``python.py``, ``matlab.py``, ``c.py``) only spells.  Long statements are broken by
+``fill``.
 """
 
 from __future__ import annotations
