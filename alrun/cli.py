@@ -78,7 +78,7 @@ PRINTED_ROWS = 200
 
 def _echo_table(result, path, table_format: str, limit: int | None) -> None:
     """The table on stdout: Autolev's rows and note, or the CSV/JSON file's text; a long
-    table shows its first and last ``limit // 2`` rows and says where the rest are."""
+    table shows its first and last ``limit`` rows (half and half) and where the rest are."""
     count = len(result.rows)
     cut = limit is not None and count > limit
     if table_format != "autolev":
@@ -92,10 +92,10 @@ def _echo_table(result, path, table_format: str, limit: int | None) -> None:
 
     rows = [format_row(r) for r in result.rows]
     if cut:
-        half = limit // 2
-        gap = (f"% ... {count - 2 * half} more rows, all in {path} "
+        head, tail = (limit + 1) // 2, limit // 2
+        gap = (f"% ... {count - limit} more rows, all in {path} "
                "(--print all prints them)\n")
-        rows = [*rows[:half], gap, *rows[count - half:]]
+        rows = [*rows[:head], gap, *rows[count - tail:]]
     click.echo(heading(result.names, result.units), nl=False)
     click.echo("".join(rows), nl=False)
     click.echo(f"\n Output is in the file {path}")
@@ -205,8 +205,8 @@ def _warn_missing(names, strict: bool = False) -> None:
               type=click.Choice(["autolev", "csv", "json"], case_sensitive=False),
               help="Table format: Autolev's .1, CSV with a header row, or JSON.")
 @click.option("--plot", is_flag=True,
-              help="Also write PNG plots: coordinates, speeds, outputs, NAME_x/NAME_y paths "
-                   "(needs matplotlib: pip install 'alrun[plot]').")
+              help="Also write plots: coordinates, speeds, outputs, NAME_x/NAME_y paths, a "
+                   "sweep's overlays (needs matplotlib: pip install 'alrun[plot]').")
 @click.option("--plot-format", type=click.Choice(["png", "pdf", "svg"], case_sensitive=False),
               help="The figures' format (implies --plot)  [default: png]")
 @click.option("--outdir", type=click.Path(file_okay=False, path_type=Path), default=Path("."),

@@ -71,7 +71,7 @@ def test_a_long_table_prints_its_first_and_last_rows_and_says_where_the_rest_are
     assert len(read_table(tmp_path / "project2.1")[2]) == 1001
 
 
-@pytest.mark.parametrize("value, shown", [("all", 1001), ("10", 10), ("0", 0)])
+@pytest.mark.parametrize("value, shown", [("all", 1001), ("10", 10), ("1", 1), ("0", 0)])
 def test_print_sets_how_many_rows_stdout_gets(tmp_path, value, shown):
     lines = cli(tmp_path, "--tfinal", "100", "--print", value).stdout.splitlines()
     assert len(table_rows(lines)) == shown
