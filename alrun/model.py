@@ -119,8 +119,9 @@ class Model:
         return table
 
 
-#: Equations longer than this many LaTeX characters are not shown in a notebook.
-LATEX_LIMIT = 20_000
+#: Equations of more operations than this are not shown in a notebook (printing a
+#: large model's LaTeX would take longer than reading it is worth).
+LATEX_LIMIT = 2_000
 
 
 def _spelled(thing) -> str:
@@ -132,6 +133,12 @@ def equations_latex(model: Model) -> str:
     in LaTeX, with Autolev's dots for rates; a placeholder when they are too long."""
     from sympy.physics.vector import vlatex
 
+    equations = list(model.algebraic[1]) if model.algebraic is not None else model.kindiffs
+    if model.algebraic is None and model.has_dynamics:
+        equations = [*equations, *model.mass_matrix, *model.forcing]
+    size = sum(sp.count_ops(e) for e in equations)
+    if size > LATEX_LIMIT:
+        return f"\\text{{(the equations: {size} operations, too many to show)}}"
     if model.algebraic is not None:
         parts = [f"{vlatex(e)} = 0" for e in model.algebraic[1]]
     else:
@@ -141,8 +148,6 @@ def equations_latex(model: Model) -> str:
             rates = sp.Matrix([u.diff(TIME) for u in model.speeds])
             parts.append(f"{vlatex(model.mass_matrix)} {vlatex(rates)} = {vlatex(model.forcing)}")
     text = " \\\\ ".join(parts)
-    if len(text) > LATEX_LIMIT:
-        return f"\\text{{(the equations: {len(text)} characters of LaTeX, not shown)}}"
     return f"\\begin{{gathered}}{text}\\end{{gathered}}" if len(parts) > 1 else text
 
 

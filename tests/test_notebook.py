@@ -91,3 +91,11 @@ def test_only_constants_can_be_functions_of_time(project2):
         alrun.simulate(project2, tfinal=0.5, q1=lambda t: t)
     with pytest.raises(UsageError, match="the script has no input named nosuch"):
         alrun.simulate(project2, tfinal=0.5, nosuch=lambda t: t)
+
+
+def test_large_equations_are_summarised_not_printed(project2, monkeypatch):
+    import alrun.model
+
+    monkeypatch.setattr(alrun.model, "LATEX_LIMIT", 10)
+    assert project2._repr_latex_() == ("$\\displaystyle \\text{(the equations: 226 operations, "
+                                       "too many to show)}$")
