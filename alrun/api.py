@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from .backends.simulate import Inputs, Run, resolve_inputs, run
+from .backends.simulate import Inputs, Run, input_key, resolve_inputs, run
 from .errors import AlrunError, UsageError
 from .language.diagnostics import did_you_mean, evaluation_guard
 from .model import Model
@@ -109,12 +109,38 @@ def check_overrides(model: Model, overrides: dict, option: str = "--set") -> dic
     return checked
 
 
-def simulate(model: Model, tfinal: float | None = None, **overrides) -> Run:
-    """Simulate ``model``; keyword arguments override INPUT values by name."""
+def simulate(model: Model, tfinal: float | None = None, times=None, dense: bool = False,
+             **overrides) -> Run:
+    """Simulate ``model``; keyword arguments override INPUT values by name.
+
+    A constant may be given as a function of time (``TB=lambda t: -10 * t``).  ``times``
+    (an increasing array, as PyDy's ``odeint`` takes) gives the rows' times in place of
+    Autolev's PRINTINT rows; the integration starts at ``times[0]``.  ``dense`` keeps the
+    curve through every step too (``Run.curve``), for smooth plots.
+
+    >>> alrun.simulate(model, times=numpy.linspace(0, 1, 101), TB=numpy.sin)  # doctest: +SKIP
+    """
+    functions = {name: f for name, f in overrides.items() if callable(f)}
+    numbers = {name: v for name, v in overrides.items() if name not in functions}
     if tfinal is not None:
-        overrides["tfinal"] = tfinal
-    inputs = resolve_inputs(model, check_overrides(model, overrides))
-    return run(model, inputs)
+        numbers["tfinal"] = tfinal
+    inputs = resolve_inputs(model, check_overrides(model, numbers))
+    return run(model, inputs, times=times, functions=_functions_of_time(model, functions),
+               dense=dense)
+
+
+def _functions_of_time(model: Model, functions: dict) -> dict:
+    """{parameter index: function of t}; only constants can vary so."""
+    check_overrides(model, dict.fromkeys(functions, 0.0))
+    keys = [input_key(p) for p in model.parameters]
+    indices = {}
+    for name, f in functions.items():
+        if name.lower() not in keys:
+            raise UsageError(f"{name}: only a constant of the equations can be given as a "
+                             f"function of time (the constants: "
+                             f"{', '.join(model.spelling.get(k, k) for k in keys)})")
+        indices[keys.index(name.lower())] = f
+    return indices
 
 
 def solve(model: Model, **overrides) -> Run:
@@ -124,67 +150,92 @@ def solve(model: Model, **overrides) -> Run:
     return solve_equations(model, resolve_inputs(model, check_overrides(model, overrides)))
 
 
-def run_inputs(model: Model, inputs: Inputs, numeric=None, progress=None) -> Run:
+def run_inputs(model: Model, inputs: Inputs, numeric=None, progress=None,
+               dense: bool = False) -> Run:
     """What the script's CODE statement asks for: solve its equations, or simulate
-    (``progress(fraction)`` is called as the simulation advances)."""
+    (``progress(fraction)`` is called as the simulation advances; ``dense`` keeps the
+    curve between the rows, for plots)."""
     if model.algebraic is not None:
         from .backends.solve import solve as solve_equations
 
         return solve_equations(model, inputs)
-    return run(model, inputs, numeric, progress=progress)
+    return run(model, inputs, numeric, progress=progress, dense=dense)
 
 
 def code_note(model: Model, table: Path) -> str | None:
-    """What became of the script's CODE statement: alrun writes no MATLAB, C or Fortran
-    program (whatever the extension), it runs the dynamics itself and writes the table."""
+    """What became of the script's CODE statement: alrun runs the dynamics itself and
+    writes the table; for a ``.m``, ``.c`` or ``.py`` file it says which ``--emit``
+    writes that program."""
     if model.code_file is None:
         return None
     did = "solved the equations" if model.algebraic else "ran the dynamics"
+    suffix = Path(model.code_file.replace("\\", "/")).suffix.lower().lstrip(".")
+    emit = f" (--emit {suffix} writes it)" if suffix in EMITTED else ""
     return (f"CODE {model.code_kind.upper()}() {model.code_file}: alrun {did} with its Python "
-            f"back end instead of writing {model.code_file}, and wrote {table}")
+            f"back end instead of writing {model.code_file}{emit}, and wrote {table}")
+
+
+#: The languages of ``--emit`` (``outputs/emit``'s back ends), named here to keep the
+#: run path free of that import.
+EMITTED = ("c", "m", "py")
 
 
 def write_table(model: Model, result: Run, outdir=".", format: str = "autolev",
-                stem: str | None = None) -> Path:
+                stem: str | None = None, warn=None) -> Path:
     """Write ``<stem>.1`` (or ``.csv``, ``.json``) into ``outdir`` atomically; returns its path.
 
-    ``stem`` defaults to the model's name (the CODE file's, as ``project2``).
+    ``stem`` defaults to the model's name (the CODE file's, as ``project2``).  The table
+    names the script that made it; ``warn(message)``, if given, hears of a table of
+    another script being replaced (the SymPy scripts all say ``CODE ... some_filename.c``).
     """
-    from .outputs.formats import table_format
+    from .outputs.formats import table_format, written_by
 
     kind = table_format(format)
     filename = f"{stem or model.name}{kind.suffix}"
     path = Path(outdir) / filename
+    script = script_path(model)
+    previous = written_by(path) if warn and path.exists() else None
+    if previous and script and previous != script:
+        warn(f"{path} was written by {previous}; this run of {script} replaces it "
+             "(give --outdir to keep both)")
     try:
-        write_atomic(path, kind.write(filename, result.names, result.units, result.rows))
+        write_atomic(path, kind.write(filename, result.names, result.units, result.rows,
+                                      script=script))
     except OSError as error:
         raise UsageError(f"cannot write it ({error.strerror or error})", file=str(path)) from None
     return path
 
 
+def script_path(model: Model) -> str | None:
+    """The script's absolute path, which its tables record (None for text loaded as such)."""
+    return str(Path(model.path).resolve()) if model.path != "<script>" else None
+
+
 @dataclass(frozen=True)
 class Outputs:
-    """What to write for each run: the folder, the table format, and whether to plot."""
+    """What to write for each run: the folder, the table format, whether to plot and
+    the figures' format (png, pdf or svg)."""
 
     outdir: Path = Path(".")
     format: str = "autolev"
     plot: bool = False
+    plot_format: str = "png"
 
 
 def save(model: Model, result: Run, outputs: Outputs = Outputs(), stem: str | None = None,
-         script: str = "", changes: dict | None = None) -> list:
+         script: str = "", changes: dict | None = None, warn=None) -> list:
     """Write a run's table and, with ``outputs.plot``, its figures; returns the files.
 
-    ``script`` and ``changes`` (name -> value as given) title the figures.  The folder
-    is made if need be.
+    ``script`` and ``changes`` (name -> value as given) title the figures; ``warn`` is
+    ``write_table``'s.  The folder is made if need be.
     """
     Path(outputs.outdir).mkdir(parents=True, exist_ok=True)
-    files = [write_table(model, result, outputs.outdir, outputs.format, stem)]
+    files = [write_table(model, result, outputs.outdir, outputs.format, stem, warn)]
     if outputs.plot:
         from .outputs import plot
 
         drawn = plot.figures(model, result, script, changes)
-        files += plot.save(drawn, outputs.outdir, stem or model.name)
+        files += plot.save(drawn, outputs.outdir, stem or model.name, outputs.plot_format)
     return files
 
 

@@ -60,19 +60,57 @@ def _files_note(files: list) -> str:
     return f"{len(files)} file{'s' * (len(files) != 1)} ({shown}{more})"
 
 
-def _echo_table(result, path, table_format: str) -> None:
-    """The table on stdout: Autolev's rows and note, or the CSV/JSON file's text."""
+def _parse_print(ctx, param, value):
+    """``--print all`` (None: no limit) or a number of rows: how much stdout gets."""
+    if value is None:
+        return PRINTED_ROWS
+    if value.lower() == "all":
+        return None
+    try:
+        rows = int(value)
+    except ValueError:
+        raise click.BadParameter(f"{value!r} is neither 'all' nor a number of rows", ctx, param)
+    if rows < 0:
+        raise click.BadParameter(f"{value!r} is negative", ctx, param)
+    return rows
+
+
+#: The most rows a run prints on stdout unless asked (``--print``): half from the start,
+#: half from the end.  The file always has them all.
+PRINTED_ROWS = 200
+
+
+def _echo_table(result, path, table_format: str, limit: int | None) -> None:
+    """The table on stdout: Autolev's rows and note, or the CSV/JSON file's text; a long
+    table shows its first and last ``limit`` rows (half and half) and where the rest are."""
+    count = len(result.rows)
+    cut = limit is not None and count > limit
     if table_format != "autolev":
-        click.echo(path.read_text(encoding="utf-8"), nl=False)
+        if cut:
+            click.echo(f"({count} rows, not printed: they are in {path}; --print all "
+                       "prints them)")
+        else:
+            click.echo(path.read_text(encoding="utf-8"), nl=False)
         return
     from .outputs.table import format_row, heading
 
+    rows = [format_row(r) for r in result.rows]
+    if cut:
+        head, tail = (limit + 1) // 2, limit // 2
+        gap = (f"% ... {count - limit} more rows, all in {path} "
+               "(--print all prints them)\n")
+        rows = [*rows[:head], gap, *rows[count - tail:]]
     click.echo(heading(result.names, result.units), nl=False)
-    click.echo("".join(format_row(r) for r in result.rows), nl=False)
+    click.echo("".join(rows), nl=False)
     click.echo(f"\n Output is in the file {path}")
 
 
-def _single(model, numeric, overrides, outputs, script, quiet, show_progress, strict):
+def _warn(message: str) -> None:
+    click.echo(f"warning: {message}", err=True)
+
+
+def _single(model, numeric, overrides, outputs, script, quiet, show_progress, strict,
+            limit=PRINTED_ROWS):
     """One run: warn about missing inputs, simulate (with a bar if long), write, echo."""
     from . import api
     from .backends.simulate import resolve_inputs, violated_constraints
@@ -84,13 +122,13 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
         click.echo(f"warning: the configuration constraint {constraint} = 0 is {residual:g} "
                    "at the start; the run keeps that error", err=True)
     with LazyBar(100, "simulating", enabled=show_progress) as bar:
-        result = api.run_inputs(model, inputs, numeric, progress=bar.fraction)
-    files = api.save(model, result, outputs, script=script.name, changes=overrides)
+        result = api.run_inputs(model, inputs, numeric, progress=bar.fraction, dense=outputs.plot)
+    files = api.save(model, result, outputs, script=script.name, changes=overrides, warn=_warn)
     note = api.code_note(model, files[0])
     if note and not quiet:
         click.echo(note, err=True)
     if not quiet:
-        _echo_table(result, files[0], outputs.format)
+        _echo_table(result, files[0], outputs.format, limit)
     return files, len(result.rows)
 
 
@@ -136,17 +174,26 @@ def _sweep(model, planned, study, client, jobs, outputs, script, quiet, show_pro
         for finished in [] if study.summary_only else done:
             click.echo(sweep.summary(model, finished))
         click.echo(f"{len(done)} trial{'s' * (len(done) != 1)} -> {table}")
-    return [f for d in done for f in d.files] + [table], sum(d.rows for d in done)
+    files = [f for d in done for f in d.files] + [table]
+    if outputs.plot and not study.summary_only:
+        from .outputs import plot
+
+        drawn = plot.overlays(model, [(d.trial.describe(), d.run) for d in done if d.run],
+                              script.name)
+        files += plot.save(drawn, outputs.outdir, model.name, outputs.plot_format)
+    return files, sum(d.rows for d in done)
 
 
-def _transcript(model, script, outdir, show: bool) -> None:
-    """Write ``<script>.all`` (every run does) and, with ``--transcript``, print it."""
+def _transcript(model, script, outdir, show: bool):
+    """Write ``<script>.all`` (every run does) and, with ``--transcript``, print it;
+    returns its path."""
     from . import api
 
     outdir.mkdir(parents=True, exist_ok=True)
     path = api.write_transcript(model, script, outdir)
     if show:
         click.echo(path.read_text(encoding="utf-8"), nl=False)
+    return path
 
 
 @dataclass
@@ -229,16 +276,22 @@ def _warn_missing(names, strict: bool = False) -> None:
               type=click.Choice(["autolev", "csv", "json"], case_sensitive=False),
               help="Table format: Autolev's .1, CSV with a header row, or JSON.")
 @click.option("--plot", is_flag=True,
-              help="Also write PNG plots: coordinates, speeds, outputs, NAME_x/NAME_y paths "
-                   "(needs matplotlib: pip install 'alrun[plot]').")
+              help="Also write plots: coordinates, speeds, outputs, NAME_x/NAME_y paths, a "
+                   "sweep's overlays (needs matplotlib: pip install 'alrun[plot]').")
+@click.option("--plot-format", type=click.Choice(["png", "pdf", "svg"], case_sensitive=False),
+              help="The figures' format (implies --plot)  [default: png]")
 @click.option("--outdir", type=click.Path(file_okay=False, path_type=Path), default=Path("."),
               show_default=True, help="Folder for the output files.")
 @click.option("--quiet", "-q", is_flag=True,
               help="Print nothing but warnings and errors (no table, no progress, no summary).")
+@click.option("--print", "printed", metavar="ROWS|all", callback=_parse_print,
+              help=f"Rows of the table to print on stdout (first and last halves)  "
+                   f"[default: {PRINTED_ROWS}; the file has them all]")
 @click.option("--transcript", "show_transcript", is_flag=True,
               help="Also print the Autolev transcript (FILE.all) on stdout.")
-@click.option("--emit", metavar="LANG", help="Write a standalone program (py) instead of "
-              "simulating; --set/--tfinal become its defaults.")
+@click.option("--emit", metavar="LANG", help="Write a standalone program instead of running: "
+              "py (NumPy/SciPy), m (MATLAB/Octave) or c (C99); --set/--tfinal become its "
+              "defaults.")
 @click.option("--strict", is_flag=True,
               help="Refuse to run when a constant or initial value has no INPUT value.")
 @click.option("--debug", is_flag=True, help="Show Python tracebacks (for bug reports).")
@@ -246,7 +299,7 @@ def _warn_missing(names, strict: bool = False) -> None:
               help="Derive the model afresh and do not store it (see ALRUN_CACHE_DIR).")
 @click.version_option(__version__, prog_name="alrun")
 def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, scheduler, table_format,
-         plot, outdir, quiet, show_transcript, emit, strict, debug, no_cache):
+         plot, plot_format, outdir, quiet, printed, show_transcript, emit, strict, debug, no_cache):
     """Run the Autolev script SCRIPT and write its output table.
 
     \b
@@ -257,6 +310,7 @@ def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, sche
       alrun examples/project2.al --sweep TB=-20:0:40 --sweep TC=-20:0:25 --summary-only
       alrun examples/project2.al --format csv --quiet
       alrun examples/project2.al --emit py
+      alrun examples/project2.al --emit m
 
     \b
     Shell completion (bash; zsh and fish likewise):
@@ -276,6 +330,7 @@ def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, sche
             click.echo(f"{script}: the script is empty; there is nothing to run", err=True)
             return
         model, numeric = cache.load(text, str(script), use_cache=not no_cache)
+        model.path = str(script)  # a cached model may come from a copy elsewhere
         for note in model.notes:
             click.echo(f"warning: {note}", err=True)
         if not model.has_dynamics and model.algebraic is None and emit is None:
@@ -288,6 +343,7 @@ def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, sche
         if emit is not None:
             _emit(model, overrides, study, emit, outdir)
             return
+        plot = plot or plot_format is not None
         if plot:
             from .outputs.plot import require_matplotlib
 
@@ -295,18 +351,20 @@ def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, sche
         api.check_overrides(model, overrides)  # usage errors before any file is written
         planned = _plan(model, overrides, study, strict) if study.runs else None
         with _scheduler(study.scheduler) as client:
-            _transcript(model, script, outdir, show_transcript)
+            transcript = _transcript(model, script, outdir, show_transcript)
             derived = time.perf_counter()
-            outputs = api.Outputs(outdir, table_format.lower(), plot)
-            show_progress = not quiet and sys.stdout.isatty()
+            outputs = api.Outputs(outdir, table_format.lower(), plot,
+                                  (plot_format or "png").lower())
+            show_progress = not quiet  # the bar is on stderr: shown when that is a terminal
             if planned:
                 files, rows = _sweep(model, planned, study, client, jobs, outputs, script,
                                      quiet, show_progress)
             else:
                 files, rows = _single(model, numeric, overrides, outputs, script, quiet,
-                                      show_progress, strict)
+                                      show_progress, strict, printed)
+            files.append(transcript)
         if not quiet:
-            click.echo(f"alrun: {rows} rows, {_files_note(files)}; derived in "
+            click.echo(f"alrun: {rows} row{'s' * (rows != 1)}, {_files_note(files)}; derived in "
                        f"{derived - started:.1f} s, ran in {time.perf_counter() - derived:.1f} s",
                        err=True)
     except Exception as error:  # every failure is one message, never a traceback

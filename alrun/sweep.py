@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from .api import Outputs, check_overrides, save
 from .backends import batch
 from .backends.numeric import Numeric, compile_model
-from .backends.simulate import Run, resolve_inputs
+from .backends.simulate import Run, resolve_inputs, run
 from .errors import AlrunError, UsageError
 from .model import TIME, Model
 
@@ -60,6 +60,7 @@ class Done:
     rows: int
     last: dict  # column name -> value at the final time
     seconds: float
+    run: Run | None = None  # the run itself, when plotting (for the sweep's overlays)
 
 
 def _text(value) -> str:
@@ -107,8 +108,9 @@ class Runner:
     compiled, as forked workers inherit them; None means make them when needed.
     """
 
-    def __init__(self, model: Model, numeric: Numeric | None = None, arrays=None):
-        self.model, self._numeric, self._arrays = model, numeric, arrays
+    def __init__(self, model: Model, numeric: Numeric | None = None, arrays=None,
+                 dense: bool = False):
+        self.model, self._numeric, self._arrays, self.dense = model, numeric, arrays, dense
 
     @property
     def numeric(self) -> Numeric:
@@ -133,14 +135,24 @@ class Runner:
                                                                        trial.overrides)))
             except AlrunError as error:
                 raise _named(trial, error) from None
-        # (a chunk too small to batch need not print the array module at all)
-        arrays = self.arrays if len(chunk) >= batch.BATCH_MIN else False
-        results = batch.simulate_many(self.model, many, arrays or None, self.numeric)
+        if self.dense:  # curves through every step, for plots: one trial at a time
+            results = [_dense(self.model, inputs, self.numeric) for inputs in many]
+        else:  # (a chunk too small to batch need not print the array module at all)
+            arrays = self.arrays if len(chunk) >= batch.BATCH_MIN else False
+            results = batch.simulate_many(self.model, many, arrays or None, self.numeric)
         for trial, result in zip(chunk, results):
             if isinstance(result, AlrunError):
                 raise _named(trial, result)
         seconds = (time.perf_counter() - start) / max(len(chunk), 1)
         return [(result, seconds) for result in results]
+
+
+def _dense(model: Model, inputs, numeric: Numeric):
+    """One trial with its dense curve (``Run.curve``), or the error its run raised."""
+    try:
+        return run(model, inputs, numeric, dense=True)
+    except AlrunError as error:
+        return error
 
 
 def _named(trial: Trial, error: AlrunError) -> AlrunError:
@@ -161,7 +173,8 @@ class Writer:
             changes = {**trial.overrides, **trial.values}
             files = save(self.model, result, self.outputs, trial.stem, self.script, changes)
         names = [c.name for c in self.model.columns]
-        return Done(trial, files, rows, dict(zip(names, last)), seconds)
+        return Done(trial, files, rows, dict(zip(names, last)), seconds,
+                    result if self.outputs.plot else None)
 
 
 class _Worker:
@@ -169,7 +182,7 @@ class _Worker:
 
     def __init__(self, model: Model, numeric: Numeric | None, outputs: Outputs, script: str,
                  tables: bool = True, arrays=None):
-        self.runner = Runner(model, numeric, arrays)
+        self.runner = Runner(model, numeric, arrays, dense=outputs.plot and tables)
         self.writer = Writer(model, outputs, script, tables)
 
     def __call__(self, chunk: list) -> list:

@@ -20,6 +20,9 @@ def shared_script(name: str = "") -> Path:
         pytest.skip(f"../shared/corpus is absent: {name or 'the scripts written by others'} "
                     f"would be read from {SHARED_CORPUS}; the project never copies them")
     return SHARED_CORPUS / name
+#: What every run of project2.al warns: its UNITS give q1 two units (issue 15, item 5).
+PROJECT2_WARNING = (f"warning: {PROJECT2}:56:65: UNITS q1=rad/sec replaces q1=deg given "
+                    "before; q1 is in rad/sec (the last unit holds, as in Autolev)\n")
 
 
 @pytest.fixture(autouse=True, scope="session")

@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import GOLDEN, PROJECT2
+from conftest import GOLDEN, PROJECT2, PROJECT2_WARNING
 from test_sweep import BASE, STEMS, TABLE7
 
 from alrun import cluster, sweep
@@ -98,8 +98,8 @@ def test_a_failing_trial_from_the_command_line_exits_1(tmp_path, local_cluster):
                                        "INTEGSTP=0.1,0", "--outdir", str(tmp_path),
                                        "--scheduler", local_cluster.scheduler_address])
     assert result.exit_code == 1
-    assert result.stderr == (f"{PROJECT2}: error: trial INTEGSTP=0: INTEGSTP must be "
-                             "positive, not 0\n")
+    assert result.stderr == PROJECT2_WARNING + (
+        f"{PROJECT2}: error: trial INTEGSTP=0: INTEGSTP must be positive, not 0\n")
 
 
 def test_ctrl_c_cancels_the_queued_trials(tmp_path, project2, client):

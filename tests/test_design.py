@@ -73,7 +73,7 @@ def test_summary_holds_each_trials_values_and_final_row(tmp_path):
     for stem, row in zip(STEMS, rows):
         golden = read_table(GOLDEN / f"{stem}.1")[2][-1]
         np.testing.assert_allclose([float(x) for x in row[3:]], golden, rtol=1e-5, atol=1e-6)
-    assert "alrun: 24 rows, 1 file" in result.stderr
+    assert "alrun: 24 rows, 2 files" in result.stderr  # the summary and project2.all
 
 
 def test_sweep_file_runs_one_trial_per_row(tmp_path):

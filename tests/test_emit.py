@@ -259,10 +259,10 @@ def test_cli_emits_a_script_without_code_statement_under_its_stem(tmp_path):
 
 
 def test_cli_refuses_unknown_back_end(tmp_path):
-    result = CliRunner().invoke(main, [str(PROJECT2), "--emit", "c", "--outdir",
+    result = CliRunner().invoke(main, [str(PROJECT2), "--emit", "f77", "--outdir",
                                        str(tmp_path)])
     assert result.exit_code == 2
-    assert "error: --emit c: there is no such back end (the back ends: py)" in result.output
+    assert "error: --emit f77: there is no such back end (the back ends: c, m, py)" in result.output
     assert list(tmp_path.iterdir()) == []
 
 
@@ -303,7 +303,8 @@ def test_cli_refuses_to_emit_a_script_without_equations_of_motion(tmp_path):
     result = CliRunner().invoke(main, [str(script), "--emit", "py", "--outdir",
                                        str(tmp_path / "out")])
     assert result.exit_code == 1
-    assert "error: the script has no equations of motion to emit (no KANE())" in result.output
+    assert ("error: the script has no equations to emit (no KANE(), CODE ALGEBRAIC or "
+            "CODE NONLINEAR)") in result.output
     assert not (tmp_path / "out").exists()
 
 

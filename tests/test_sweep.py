@@ -5,7 +5,7 @@ import multiprocessing
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import GOLDEN, PROJECT2
+from conftest import GOLDEN, PROJECT2, PROJECT2_WARNING
 
 from alrun import sweep
 from alrun.api import Outputs
@@ -37,7 +37,7 @@ def test_table7_trials_from_one_command(tmp_path):
     assert [line.split(":")[0] for line in lines[:4]] == [
         "TB=-10 TC=-10", "TB=-10 TC=-20", "TB=-20 TC=-10", "TB=-20 TC=-20"]
     assert lines[4:] == [f"4 trials -> {tmp_path / 'project2_summary.csv'}"]
-    assert "alrun: 24 rows, 5 files" in result.stderr
+    assert "alrun: 24 rows, 6 files" in result.stderr  # 4 tables, the summary, project2.all
 
 
 def test_trials_are_the_cartesian_product(project2):
@@ -111,5 +111,5 @@ def test_failing_trial_from_the_command_line_exits_1(tmp_path):
     result = CliRunner().invoke(main, [str(PROJECT2), "--tfinal", "0.2", "--sweep",
                                        "INTEGSTP=0", "--outdir", str(tmp_path)])
     assert result.exit_code == 1
-    assert result.stderr == (f"{PROJECT2}: error: trial INTEGSTP=0: INTEGSTP must be "
-                             "positive, not 0\n")
+    assert result.stderr == PROJECT2_WARNING + (f"{PROJECT2}: error: trial INTEGSTP=0: "
+                                                "INTEGSTP must be positive, not 0\n")
