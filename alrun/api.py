@@ -12,13 +12,16 @@ command line does::
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 
 from .backends.simulate import Inputs, Run, resolve_inputs, run
 from .errors import AlrunError, UsageError
 from .language.diagnostics import did_you_mean, evaluation_guard
+from .limits import MAX_SCRIPT_BYTES
 from .model import Model
 from .outputs.table import write_atomic
 
@@ -26,28 +29,54 @@ from .outputs.table import write_atomic
 def read_script(path) -> str:
     """The text of a script, or a plain-words error about the file (exit code 2).
 
-    UTF-8 (with or without a byte-order mark) or, for old DOS-era scripts, Latin-1;
-    a trailing DOS end-of-file mark is dropped.  NUL bytes or mostly control bytes
-    mean the file is not a script at all.
+    Only a regular file is read (a FIFO or a device such as ``/dev/zero`` would block or
+    never end), of at most ``MAX_SCRIPT_BYTES``.  UTF-8 (with or without a byte-order
+    mark) or, for old DOS-era scripts, Latin-1; a trailing DOS end-of-file mark is dropped;
+    line ends are DOS's, Unix's or old Mac files' lone CR, all read as ``\\n``.  NUL
+    bytes or mostly control bytes mean the file is not a script at all.
     """
-    path = Path(path)
-    if path.is_dir():
-        raise UsageError("is a folder, not an Autolev script", file=str(path))
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise UsageError("no such file", file=str(path)) from None
-    except OSError as error:
-        raise UsageError(f"cannot read it ({error.strerror or error})", file=str(path)) from None
+    data = _read_regular(Path(path), MAX_SCRIPT_BYTES)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
         text = data.decode("latin-1")
-    text = text.rstrip("\x1a")
-    control = sum(1 for c in text if not c.isprintable() and c not in "\t\n\r\f")
+    text = unix_lines(text.rstrip("\x1a"))
+    control = sum(1 for c in text if not c.isprintable() and c not in "\t\n\f")
     if "\x00" in text or control > max(8, len(text) // 20):
         raise UsageError("is not a text file (it holds binary bytes)", file=str(path))
     return text
+
+
+def unix_lines(text: str) -> str:
+    """DOS's CR LF and old Mac files' lone CR as ``\\n`` (a CR-only script read as one line)."""
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def _read_regular(path: Path, limit: int) -> bytes:
+    """The bytes of the regular file ``path`` (opened without blocking, so a FIFO cannot
+    hang alrun), refusing anything else or more than ``limit`` bytes."""
+    try:
+        handle = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except FileNotFoundError:
+        raise UsageError("no such file", file=str(path)) from None
+    except OSError as error:
+        raise UsageError(f"cannot read it ({error.strerror or error})", file=str(path)) from None
+    mode = os.fstat(handle).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(handle)
+        raise UsageError("is a folder, not an Autolev script" if stat.S_ISDIR(mode) else
+                         "is not a regular file (a device, pipe or socket); give alrun a "
+                         "script file", file=str(path))
+    with os.fdopen(handle, "rb") as stream:
+        try:
+            data = stream.read(limit + 1)
+        except OSError as error:
+            raise UsageError(f"cannot read it ({error.strerror or error})",
+                             file=str(path)) from None
+    if len(data) > limit:
+        raise UsageError(f"is larger than alrun's limit for a script ({limit:,} bytes)",
+                         file=str(path))
+    return data
 
 
 def is_blank(text: str) -> bool:
@@ -61,6 +90,7 @@ def loads(text: str, path: str = "<script>") -> Model:
     from .mechanics.evaluate import Evaluator  # the parser and evaluator load only when needed:
     from .model import build_model  # a cached model (alrun/cache.py) skips them
 
+    text = unix_lines(text)
     script = parse(text, path)
     evaluator = Evaluator()
     with evaluation_guard(path, lambda: evaluator.line):

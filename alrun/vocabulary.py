@@ -14,6 +14,9 @@ import re
 
 import sympy as sp
 
+from .errors import AlrunError
+from .limits import MAX_FACTORIAL
+
 #: Commands and functions of Autolev 4.1, whether alrun implements them or not.
 #: (Statements the grammar reads itself -- declarations, UNITS, INPUT, OUTPUT, ENCODE,
 #: CODE, SAVE and the settings -- are not listed; MASS and INERTIA are, as functions.)
@@ -45,6 +48,17 @@ def _truncate(x):
     return sp.sign(x) * sp.floor(sp.Abs(x))
 
 
+def _factorial(x):
+    """FACTORIAL of a whole number (of at most ``MAX_FACTORIAL``: 10^7! takes hours).  Of a
+    name it is refused: no simulation can evaluate the factorial of a variable."""
+    if not x.is_number:
+        raise AlrunError(f"FACTORIAL({x}) needs a whole number, not a name")
+    if x.is_Integer and x > MAX_FACTORIAL:
+        raise AlrunError(f"FACTORIAL({x}) is too large; alrun computes factorials of whole "
+                         f"numbers up to {MAX_FACTORIAL}")
+    return sp.factorial(x)
+
+
 def _round(x):
     """ROUND: the nearest whole number, halves away from zero."""
     return sp.sign(x) * sp.floor(sp.Abs(x) + sp.Rational(1, 2))
@@ -57,6 +71,6 @@ MATH = {
     "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh, "asinh": sp.asinh, "acosh": sp.acosh,
     "atanh": sp.atanh, "sqrt": sp.sqrt, "exp": sp.exp, "log": sp.log,
     "log10": lambda x: sp.log(x, 10), "abs": sp.Abs, "sign": sp.sign, "sqr": lambda x: x**2,
-    "factorial": sp.factorial, "ceil": sp.ceiling, "floor": sp.floor, "int": _truncate,
+    "factorial": _factorial, "ceil": sp.ceiling, "floor": sp.floor, "int": _truncate,
     "round": _round,
 }

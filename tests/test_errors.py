@@ -7,6 +7,7 @@ caret), and that the output folder is still empty -- or, for a script that evalu
 then failed to run, holds only its transcript: no table, no temporary file.
 """
 
+import os
 import re
 from pathlib import Path
 
@@ -178,7 +179,7 @@ SEMANTIC = [
     ("NEWTONIAN N\nz = FR()\n", ["case.al:2:5:", "FR() needs motion variables"]),
     ("NEWTONIAN N\nz = FRSTAR()\n", ["case.al:2:5:", "FRSTAR() needs motion variables"]),
     ("NEWTONIAN N\nMOTIONVARIABLES u\nKANE()\n", ["case.al:3:1:", "KANE() needs mass"]),
-    ("CONSTANTS k\nINPUT k = 1/0\n", ["case.al:2:11:", "INPUT k needs a finite real number"]),
+    ("CONSTANTS k\nINPUT k = 1/0\n", ["case.al:2:13:", "division by zero"]),
     ("CONSTANTS k\nOUTPUT k, zz\n", ["case.al:2:11:", "OUTPUT zz: not a declared or assigned"]),
     ("x = sine(1)\n", ["case.al:1:5:", "sine is not an Autolev function or command",
                       "(did you mean SIN?)"]),
@@ -330,10 +331,14 @@ def test_unreadable_script_is_a_usage_error(tmp_path, monkeypatch):
     script = tmp_path / "locked.al"
     script.write_text("x = 1\n")
 
-    def refuse(self):
-        raise PermissionError(13, "Permission denied")
+    opened = os.open
 
-    monkeypatch.setattr(Path, "read_bytes", refuse)
+    def refuse(path, *args):
+        if Path(path) == script:
+            raise PermissionError(13, "Permission denied")
+        return opened(path, *args)
+
+    monkeypatch.setattr(os, "open", refuse)
     with pytest.raises(UsageError, match="locked.al: cannot read it \\(Permission denied\\)"):
         api.read_script(script)
 
@@ -375,8 +380,10 @@ def test_thousands_of_unclosed_parentheses_point_at_the_last(tmp_path):
     assert max(len(line) for line in result.stderr.splitlines()) < 120
 
 
-def test_too_deep_a_sum_is_an_error_on_its_line(tmp_path):
-    text = "CONSTANTS k\nx = " + " + ".join(["k"] * 20000) + "\n"
+def test_too_deep_a_nesting_is_an_error_on_its_line(tmp_path):
+    """Functions of functions 3000 deep (a flat sum of 20000 terms is a result: see
+    test_security.py)."""
+    text = "CONSTANTS k\nx = " + "SIN(" * 3000 + "k" + ")" * 3000 + "\n"
     result, out = run(tmp_path, text)
     assert_clean_failure(result, out, 1, ["case.al:2:1:", "nested too deeply"], text)
 

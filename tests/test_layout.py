@@ -16,7 +16,7 @@ PACKAGE = ROOT / "alrun"
 
 #: What each stage may import (besides itself, the package root's ``__version__`` and the
 #: bottom modules that import nothing of alrun's).
-BOTTOM = {"errors", "vocabulary", "algebra"}
+BOTTOM = {"errors", "vocabulary", "algebra", "limits"}
 ALLOWED = {
     "language": BOTTOM,
     "mechanics": BOTTOM | {"language"},
@@ -61,7 +61,7 @@ def upward_imports() -> list:
         here = stage(".".join(path.relative_to(ROOT).with_suffix("").parts))
         if here in APPLICATION:
             continue
-        allowed = {"errors"} if here in BOTTOM else ALLOWED[here]
+        allowed = {"errors", "limits"} if here in BOTTOM else ALLOWED[here]
         for line, target in imports(path):
             there = stage(target)
             if there in ("", here) or there in allowed:

@@ -49,7 +49,7 @@ class Names:
     """
 
     def __init__(self, model: Model, reserved: set, reserved_pattern: str = r"(?!)"):
-        self.reserved = reserved | set(keyword.kwlist)
+        self.reserved = reserved | set(keyword.kwlist) | {"_"}  # "_": an unused value
         self.pattern = re.compile(f"{GENERATED}|{reserved_pattern}")
         self.taken: set = set()
         self.symbols = {TIME: sp.Symbol("t")}

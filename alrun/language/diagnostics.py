@@ -146,6 +146,8 @@ _FIRST_WORD = re.compile(r"[ \t]*([A-Za-z_][A-Za-z0-9_]*)[ \t]*(=|:=|\+=|\[|')?"
 # ---------------------------------------------------------------- evaluation
 #: SymPy's complaints that are really about the script, in the script's words.
 SYMPY_COMPLAINTS = [
+    (re.compile(r"Exceeds the limit \((\d+) digits\) for integer string conversion"),
+     "a number in this statement has more than {0} digits"),
     (re.compile(r"Can't calculate derivative wrt (.+?)\.?$", re.DOTALL),
      "cannot differentiate with respect to {0}: only with respect to a name"),
     (re.compile(r"No connecting angular velocity path found between (\S+) and ([^\s.]+)"),
@@ -197,6 +199,9 @@ def evaluation_guard(path: str, current_line):
     except RecursionError:
         raise AlrunError("this statement is nested too deeply to evaluate "
                          "(split it into smaller assignments)",
+                         Location(path, current_line(), 1)) from None
+    except MemoryError:
+        raise AlrunError("this statement needs more memory than there is",
                          Location(path, current_line(), 1)) from None
     except Exception as error:  # a bug in alrun, unless SymPy says the script is wrong
         complaint = script_complaint(error)

@@ -18,6 +18,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from ..errors import AlrunError
+from ..limits import MAX_DIGITS, MAX_EXPONENT
 from ..vocabulary import AUTOLEV_NAMES, STATEMENT_WORDS
 from . import diagnostics
 from . import statements as st
@@ -67,7 +68,7 @@ class Build(Transformer):
 
     # ------------------------------------------------------------- expressions
     def number(self, tok):
-        return st.Number(self._loc(tok), Fraction(str(tok)), str(tok))
+        return st.Number(self._loc(tok), _exact(str(tok), self._loc(tok)), str(tok))
 
     def name(self, tok, primes=None):
         return st.Name(self._loc(tok), str(tok), len(primes) if primes else 0)
@@ -379,3 +380,19 @@ def _token_word(name: str) -> str:
 def _previous_char(text: str, start: int, offset: int) -> str:
     before = text[start:offset].rstrip()
     return before[-1] if before else ""
+
+
+def _exact(text: str, loc: st.Location) -> Fraction:
+    """A number literal as an exact fraction, refusing one too long to read quickly
+    (``Fraction("1e999999999")`` would build a billion-digit integer)."""
+    mantissa, _, exponent = text.lower().partition("e")
+    digits = sum(c.isdigit() for c in mantissa)
+    power = exponent.lstrip("+-")
+    if digits > MAX_DIGITS or len(power) > 9 or (power and int(power) > MAX_EXPONENT):
+        raise AlrunError(f"the number {_shown(text)} is too large: alrun reads numbers of at "
+                         f"most {MAX_DIGITS} digits and exponents up to {MAX_EXPONENT}", loc)
+    return Fraction(text)
+
+
+def _shown(text: str) -> str:
+    return text if len(text) <= 20 else f"{text[:12]}...({len(text)} characters)"

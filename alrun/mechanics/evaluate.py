@@ -9,6 +9,7 @@ no script text is ever evaluated as Python.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import sympy as sp
@@ -17,6 +18,7 @@ from sympy.physics.vector import Vector, dynamicsymbols
 from ..errors import AlrunError
 from ..language import diagnostics
 from ..language import statements as st
+from ..limits import MAX_NAMES
 from ..vocabulary import MATH
 from . import dynamics as dyn
 from . import functions
@@ -92,7 +94,7 @@ class Evaluator:
     def stmt_Declaration(self, node: st.Declaration) -> None:
         kind = DECLARATIONS[node.keyword]
         for item in node.items:
-            for name in _expand(item.name, item.ranges):
+            for name in _expand(item.name, item.ranges, item.loc):
                 self._declare(kind, name, item, node.primed)
 
     def _declare(self, kind: str, name: str, item: st.DeclItem, primed: bool) -> None:
@@ -308,6 +310,10 @@ class Evaluator:
             if not (getattr(value, "is_number", False) and value.is_extended_real
                     and value.is_finite):
                 raise AlrunError(f"INPUT {item.name} needs a finite real number", item.value.loc)
+            if not math.isfinite(float(value)):  # 1e400: exact, but inf as a float
+                raise AlrunError(f"INPUT {item.name} = {sp.N(value, 3)} is not a finite "
+                                 "floating-point number (the largest is about 1.8e308)",
+                                 item.value.loc)
             key = item.name.lower() + "'" * item.primes
             self.ws.spelling.setdefault(key, item.name + "'" * item.primes)
             self.ws.inputs[key] = (value, item.unit)
@@ -330,6 +336,10 @@ class Evaluator:
         equations = self.expr(node.args[0])
         rows = list(equations) if kind_of(equations) == "matrix" else [equations]
         unknowns = [self.expr(a) for a in node.args[1:]]
+        for argument, unknown in zip(node.args[1:], unknowns):
+            if not isinstance(unknown, (sp.Symbol, sp.core.function.AppliedUndef)):
+                raise AlrunError(f"CODE {node.kind.upper()}: the unknown {unknown} is not a "
+                                 "variable", argument.loc)
         if len(rows) != len(unknowns):
             raise AlrunError(f"CODE {node.kind.upper()}: {len(rows)} equations need "
                              f"{len(rows)} unknowns, not {len(unknowns)}", node.loc)
@@ -427,7 +437,19 @@ class Evaluator:
         return -self.expr(node.operand)
 
     def expr_BinOp(self, node: st.BinOp):
-        left, right = self.expr(node.left), self.expr(node.right)
+        """The parser nests a chain ``k + k + ... + k`` leftwards; the chain is walked in
+        a loop, not by recursion, so that a flat sum of thousands of terms evaluates."""
+        spine = []
+        while isinstance(node, st.BinOp):
+            spine.append(node)
+            node = node.left
+        value = self.expr(node)
+        for step in reversed(spine):
+            value = self._binary(step, value, self.expr(step.right))
+            functions.check_digits(value, step.loc)
+        return value
+
+    def _binary(self, node: st.BinOp, left, right):
         if node.op in "+-":
             return self._add(left, right, node.op, node.loc)
         kinds = kind_of(left), kind_of(right)
@@ -437,8 +459,13 @@ class Evaluator:
             if "scalar" in kinds or kinds == ("matrix", "matrix"):
                 return left * right if kinds[1] != "scalar" or kinds[0] == "scalar" else right * left
         elif node.op == "/" and kinds[1] == "scalar":
+            if right.is_zero:
+                raise AlrunError("division by zero", node.right.loc)
             return left / right
         elif node.op == "^" and kinds[1] == "scalar" and kinds[0] in ("scalar", "matrix"):
+            if kinds[0] == "scalar" and left.is_zero and right.is_extended_negative:
+                raise AlrunError("division by zero (0 to a negative power)", node.loc)
+            functions.check_power(left, right, node.loc)
             return left**right
         raise AlrunError(f"cannot use '{node.op}' on a {kinds[0]} and a {kinds[1]}", node.loc)
 
@@ -471,7 +498,10 @@ class Evaluator:
         name = node.name.lower()
         if name in MATH:
             (arg,) = self._args(node, 1)
-            return MATH[name](self._need(arg, "scalar", node.name, node.loc))
+            value = MATH[name](self._need(arg, "scalar", node.name, node.loc))
+            if value in NOT_A_NUMBER:
+                raise AlrunError(f"{node.name.upper()}({arg}) is not a number", node.loc)
+            return value
         if name in FUNCTIONS:
             return FUNCTIONS[name](self, node)
         if name in COMMANDS:
@@ -546,8 +576,17 @@ class Evaluator:
         return self.ws.mass_centre(node.name, node.loc)
 
 
-def _expand(name: str, ranges: list) -> list:
-    """``k{2:4}`` -> k2, k3, k4; ``P{1:2,1:3}`` -> P11 ... P23."""
+#: SymPy's answers to 1/0, LOG(0), TAN(pi/2): Autolev stopped on them.
+NOT_A_NUMBER = (sp.zoo, sp.nan, sp.oo, -sp.oo)
+
+
+def _expand(name: str, ranges: list, loc=None) -> list:
+    """``k{2:4}`` -> k2, k3, k4; ``P{1:2,1:3}`` -> P11 ... P23 (at most ``MAX_NAMES``)."""
+    sizes = [max(high - low + 1, 0) for low, high in ranges]
+    if math.prod(sizes) > MAX_NAMES:
+        shape = " x ".join(map(str, sizes))
+        raise AlrunError(f"{name}{{...}} would declare {shape} names; alrun declares at most "
+                         f"{MAX_NAMES} in one go", loc)
     names = [name]
     for low, high in ranges:
         names = [f"{n}{i}" for n in names for i in range(low, high + 1)]

@@ -8,12 +8,15 @@ D, ...) do so through ``entrywise``.  The mechanics vocabulary is in ``commands.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import sympy as sp
 from sympy.physics.vector import Dyadic, Vector
 
 from ..errors import AlrunError
 from ..language import statements as st
+from ..limits import MAX_DIGITS, MAX_TAYLOR_ORDER
 
 
 def kind_of(value) -> str:
@@ -95,6 +98,9 @@ def _taylor(ev, node):
     value = ev.expr(node.args[0])
     low = _integer_or_zero(ev, node.args[1].low)
     high = _integer_or_zero(ev, node.args[1].high)
+    if high > MAX_TAYLOR_ORDER:
+        raise AlrunError(f"TAYLOR of order {high} is too high; alrun expands to order "
+                         f"{MAX_TAYLOR_ORDER} at most", node.args[1].loc)
     eps = sp.Dummy("eps")
     about = _equations(ev, node)
     scaled = {x: a + eps * (x - a) for x, a in about.items()}
@@ -322,3 +328,20 @@ FUNCTIONS = {
     "cols": _rows_or_cols("cols"),
     "rhs": _rhs,
 }
+
+
+def check_power(base, exponent, loc) -> None:
+    """Refuse an exact power of numbers with more than ``MAX_DIGITS`` digits: ``2^999999``
+    or ``10^10^10`` would take minutes to compute (or forever) and cannot be printed."""
+    if not (getattr(base, "is_Rational", False) and getattr(exponent, "is_Rational", False)):
+        return
+    size = max(abs(base.p), abs(base.q))
+    if size > 1 and abs(exponent) * math.log10(size) > MAX_DIGITS:
+        raise AlrunError(f"{base}^{exponent} would have more than {MAX_DIGITS} digits", loc)
+
+
+def check_digits(value, loc) -> None:
+    """Refuse an exact number grown past ``MAX_DIGITS`` digits (a product of big powers)."""
+    if getattr(value, "is_Rational", False) and max(abs(value.p), abs(value.q)).bit_length() \
+            > MAX_DIGITS * 3.33:
+        raise AlrunError(f"a number here has more than {MAX_DIGITS} digits", loc)

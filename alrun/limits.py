@@ -1,0 +1,26 @@
+"""The sizes alrun refuses to go beyond, in one table.
+
+Each bound stops a script (or a file given as one) that would otherwise hang alrun or
+exhaust memory with no answer: a number literal too long to read, a power or factorial
+with millions of digits, millions of declared names, a series of huge order, an
+integration of no end.  Every bound is far above what the corpus of real scripts uses;
+``docs/security.md`` lists them with the reasons (a test keeps the two equal).
+"""
+
+#: Bytes in a script file (the largest real script is ~60 kB).
+MAX_SCRIPT_BYTES = 16 * 2**20
+#: Digits in a number, as written or as computed exactly (Python prints at most 4300).
+MAX_DIGITS = 1000
+#: The largest power of ten a number literal may carry (``1e400``; past 308 it is inf).
+MAX_EXPONENT = 1000
+#: The largest whole number FACTORIAL takes exactly (1000! has 2568 digits).
+MAX_FACTORIAL = 1000
+#: Names one declaration may make (``CONSTANTS K{1:100}, C{1:10,1:10}``).
+MAX_NAMES = 10_000
+#: The highest order of a TAYLOR series.
+MAX_TAYLOR_ORDER = 100
+#: Steps of INTEGSTP in one run (10^8 steps take about an hour for a small model).
+MAX_STEPS = 10**8
+#: The smallest INTEGSTP relative to the largest |time|: below it ``t + INTEGSTP`` keeps
+#: few of the step's digits (at about 1e-16 it is ``t`` itself, and time stops).
+MIN_RELATIVE_STEP = 1e-9

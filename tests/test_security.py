@@ -1,0 +1,140 @@
+"""Attacks and careless mistakes (issue 14): each test is the hostile or broken input.
+
+Every one must end in a clean answer: exit 1 with the script's line for the script's
+own problems, 2 for usage, never 3 (alrun's bug), never a hang, a traceback, code run
+from a name, or a half-written file.  docs/security.md is the trust model these enforce.
+"""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from test_errors import WITH_K, assert_clean_failure, files, run
+
+from alrun import api
+from alrun.cli import main
+from alrun.outputs.table import read_table
+
+# ------------------------------------------------ item 5, 6: sizes and digits
+BOUNDED = [
+    ("X = 2^999999\n", "2:5:", "more than 1000 digits"),
+    ("X = 10^10^10\n", "2:5:", "more than 1000 digits"),
+    ("X = 1e999999\n", "2:5:", "1e999999 is too large"),
+    ("X = 1e999999999\n", "2:5:", "1e999999999 is too large"),
+    ("X = 1" + "0" * 5000 + "\n", "2:5:", "is too large"),
+    ("X = FACTORIAL(10000000)\n", "2:1:", "FACTORIAL(10000000)"),
+    ("CONSTANTS C{3000,3000}\n", "2:11:", "3000 x 3000"),
+    ("CONSTANTS K{100000000}\n", "2:11:", "100000000"),
+    ("VARIABLES x\nY = TAYLOR(SIN(x), 0:99999999, x=0)\n", "3:20:", "order 99999999"),
+    ("X = (10^900)*(10^900)*(10^900)*(10^900)*(10^900)\n", "2:6:", "digits"),
+]
+
+
+@pytest.mark.parametrize("line, where, words", BOUNDED)
+def test_huge_numbers_and_sizes_are_errors_on_their_line(tmp_path, line, where, words):
+    text = "CONSTANTS a\n" + line
+    result, out = run(tmp_path, text)
+    assert_clean_failure(result, out, 1, [f"case.al:{where}", words], text)
+
+
+def test_the_bounds_leave_ordinary_big_numbers_alone(tmp_path):
+    text = "X = 2^300 + FACTORIAL(20) + 1e300\nCONSTANTS K{1:100}\n"
+    result, _ = run(tmp_path, text, "--transcript")
+    assert result.exit_code == 0, result.output
+
+
+DIVISION = [
+    ("X = a/0\n", "2:7:", "division by zero"),
+    ("X = 1/(a - a)\n", "2:8:", "division by zero"),
+    ("X = 0^(-1)\n", "2:5:", "division by zero"),
+    ("X = LOG(0)\n", "2:5:", "LOG(0) is not a number"),
+]
+
+
+@pytest.mark.parametrize("line, where, words", DIVISION)
+def test_division_by_zero_is_an_error_on_its_line(tmp_path, line, where, words):
+    """Autolev stopped on a division by zero; SymPy gives zoo, which printed as zoo*a."""
+    text = "CONSTANTS a\n" + line
+    result, out = run(tmp_path, text)
+    assert_clean_failure(result, out, 1, [f"case.al:{where}", words], text)
+
+
+def test_a_flat_sum_of_thousands_of_terms_is_a_result(tmp_path):
+    """The README promises thousands of terms; 500 used to be 'nested too deeply'."""
+    result, _ = run(tmp_path, "CONSTANTS k\nx = " + " + ".join(["k"] * 5000) + "\n",
+                    "--transcript")
+    assert result.exit_code == 0, result.output
+    assert "-> (3) x = 5000*k" in result.stdout
+
+
+def test_input_beyond_the_float_range_is_refused(tmp_path):
+    text = WITH_K.replace("INPUT k = 1", "INPUT k = 1e400")
+    result, out = run(tmp_path, text)
+    line = text.split("\n").index("INPUT k = 1e400, m = 1, u = 1, q = 0, TFINAL = 1") + 1
+    assert_clean_failure(result, out, 1, [f"case.al:{line}:11:", "INPUT k = 1.00E+400",
+                                          "not a finite"], text)
+
+
+@pytest.mark.parametrize("line, words", [
+    ("CODE ALGEBRAIC(EQ, 3) out.m", "CODE ALGEBRAIC: the unknown 3 is not a variable"),
+])
+def test_code_algebraic_with_a_number_for_an_unknown(tmp_path, line, words):
+    text = f"VARIABLES x\nEQ = x - 1\n{line}\n"
+    result, out = run(tmp_path, text)
+    assert_clean_failure(result, out, 1, ["case.al:3:", words], text)
+
+
+# ------------------------------------------------------ item 5, 6, 7: files
+def test_a_device_is_refused_not_read_forever(tmp_path):
+    result = CliRunner().invoke(main, ["/dev/zero", "--outdir", str(tmp_path)])
+    assert result.exit_code == 2
+    assert result.stderr == ("/dev/zero: error: is not a regular file (a device, pipe or "
+                             "socket); give alrun a script file\n")
+
+
+def test_a_fifo_is_refused_without_waiting_for_a_writer(tmp_path):
+    fifo = tmp_path / "pipe.al"
+    os.mkfifo(fifo)
+    result = CliRunner().invoke(main, [str(fifo), "--outdir", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "is not a regular file" in result.stderr
+
+
+def test_a_script_over_the_size_cap_is_refused(tmp_path, monkeypatch):
+    monkeypatch.setattr(api, "MAX_SCRIPT_BYTES", 1000)
+    result, out = run(tmp_path, "% padding\n" * 200)
+    assert result.exit_code == 2
+    assert result.stderr.endswith("case.al: error: is larger than alrun's limit for a script "
+                                  "(1,000 bytes)\n")
+    assert files(out) == []
+
+
+def test_an_old_mac_script_with_cr_line_ends_runs(tmp_path):
+    """CR-only line ends (Mac OS 9 editors): the script read as one comment line, 'empty'."""
+    text = "% a Mac script\n" + WITH_K
+    mac = tmp_path / "mac"
+    mac.mkdir()
+    result, out = run(mac, text.replace("\n", "\r").encode("latin-1"), "--set", "TFINAL=0.1")
+    assert result.exit_code == 0, result.output
+    assert files(out) == ["case.1", "case.all"]
+    run(tmp_path, text, "--set", "TFINAL=0.1")
+    assert (out / "case.1").read_text() == (tmp_path / "out" / "case.1").read_text()
+
+
+def test_a_constant_named_underscore_keeps_its_value_in_the_emitted_program(tmp_path):
+    """``_`` is also the program's name for an unused value; it once shadowed the constant."""
+    text = WITH_K.replace("CONSTANTS k, m", "CONSTANTS _, m, z").replace("k*u^3", "_*u^3")
+    text = text.replace("INPUT k = 1", "INPUT _ = 0.5, z = 7").replace("OUTPUT t, q, u",
+                                                                       "OUTPUT t, q, u, z")
+    result, out = run(tmp_path, text, "--set", "TFINAL=0.3")
+    assert result.exit_code == 0, result.output
+    result, _ = run(tmp_path, text, "--emit", "py")
+    assert result.exit_code == 0, result.output
+    program = tmp_path / "program"
+    subprocess.run([sys.executable, str(out / "case.py"), "--tfinal", "0.3", "--quiet",
+                    "--outdir", str(program)], check=True)
+    np.testing.assert_allclose(read_table(program / "case.1")[2], read_table(out / "case.1")[2],
+                               rtol=1e-5, atol=1e-8)
