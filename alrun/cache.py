@@ -1,15 +1,22 @@
 """A disk cache of derived models, so a second run of a script skips parse and derivation.
 
-The key is a hash of the script's text and name, alrun's version and code and SymPy's (a pickle
-of SymPy objects is only read back by the SymPy that wrote it), so editing the script or
-upgrading either invalidates it.  An entry holds the model (without its workspace and
-echoed results, which hold frames, but with its transcript's text) and the generated numeric module's text (None where
-SymEngine compiles the model instead, which it does again on reading).
+The key is a hash of the script's text and name, alrun's version, code and grammar, and
+SymPy's (a pickle of SymPy objects is only read back by the SymPy that wrote it), so editing
+the script or upgrading either invalidates it.  An entry holds the model (without its
+workspace and echoed results, which hold frames, but with its transcript's text), the
+generated numeric module's text (None where SymEngine compiles the model instead, which it
+does again on reading) and a hash of every other file the model was read from (a macro file
+the script includes), checked on reading.
 
 The folder is ``$ALRUN_CACHE_DIR``, else ``$XDG_CACHE_HOME/alrun``, else
-``~/.cache/alrun``; ``ALRUN_CACHE_DIR=off`` (or ``--no-cache``) turns the cache off.  The
-entries are alrun's own pickles in the user's own folder; a damaged or unreadable entry
-counts as a miss and a folder that cannot be written is skipped silently.
+``~/.cache/alrun``; ``ALRUN_CACHE_DIR=off`` (or ``--no-cache``) turns the cache off.
+
+An entry is code: the module text is compiled and run, and a pickle runs code as it is
+read.  So the cache trusts only what the caller alone can have written (docs/security.md):
+the folder is made 0700, and a folder or entry that is not the caller's, or that others may
+write, is not used (one warning says why); temporary files come from ``mkstemp`` (O_EXCL,
+mode 0600, no symlink followed) and entries are opened with O_NOFOLLOW.  A damaged entry
+is a miss; a folder that cannot be used is skipped with one warning, never failing the run.
 """
 
 from __future__ import annotations
@@ -19,12 +26,24 @@ import functools
 import hashlib
 import os
 import pickle
+import stat
+import sys
+import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from . import __version__
 
 ENVIRONMENT = "ALRUN_CACHE_DIR"
 OFF = {"off", "0", "no", "false", "none"}
+#: Entries larger than this are not read (a model's entry is a few hundred kB at most).
+MAX_ENTRY_BYTES = 256 * 2**20
+#: Permission bits that let someone other than the owner change a file or folder.
+OTHERS_WRITE = stat.S_IWGRP | stat.S_IWOTH
+
+
+class Untrusted(Exception):
+    """A cache folder or entry that someone other than the caller could have written."""
 
 
 def directory() -> Path | None:
@@ -46,23 +65,44 @@ def key(text: str, path: str) -> str:
 
 @functools.cache
 def _source_fingerprint() -> str:
-    """A hash of alrun's own code and grammar: a changed alrun (even at the same version
-    number, as in a development checkout) never reads another's pickles."""
+    """A hash of alrun's own code and grammar (packaged beside the code, or in a checkout's
+    ``grammar/`` folder): a changed alrun, even at the same version number, never reads
+    another's entries."""
     package = Path(__file__).resolve().parent
+    grammar = package.parent / "grammar" / "autolev.lark"
     digest = hashlib.sha256()
-    for file in sorted([*package.rglob("*.py"), *package.rglob("*.lark")]):
+    for file in sorted([*package.rglob("*.py"), *package.rglob("*.lark")]) + (
+            [grammar] if grammar.is_file() else []):
         digest.update(file.read_bytes())
     return digest.hexdigest()
 
 
-def load(text: str, path: str, use_cache: bool = True):
+#: The cache warnings already given by this process (each is said once).
+SAID: set = set()
+
+
+def _said(message: str) -> None:
+    """Print a cache warning on stderr, once per process."""
+    if message not in SAID:
+        SAID.add(message)
+        print(f"warning: {message}", file=sys.stderr)
+
+
+def load(text: str, path: str, use_cache: bool = True, warn: Callable[[str], None] = _said):
     """``(model, numeric)`` for the script ``text``: from the cache, else derived and stored.
 
-    ``numeric`` is None for a script without equations of motion.
+    ``numeric`` is None for a script without equations of motion.  Problems with the cache
+    itself go to ``warn`` (once each, on stderr) and never stop the run.
     """
     folder = directory() if use_cache else None
+    if folder is not None:
+        try:
+            _trusted_folder(folder)
+        except (OSError, Untrusted) as error:
+            warn(f"not using the model cache {folder}: {_reason(error)}")
+            folder = None
     entry = folder / f"{key(text, path)}.pickle" if folder else None
-    cached = _read(entry) if entry else None
+    cached = _read(entry, warn) if entry else None
     if cached is not None:
         return cached
     from .api import loads
@@ -71,32 +111,92 @@ def load(text: str, path: str, use_cache: bool = True):
     model = loads(text, path)
     numeric = compile_model(model) if model.has_dynamics else None
     if entry:
-        _write(entry, model, numeric)
+        try:
+            _write(entry, model, numeric)
+        except OSError as error:
+            warn(f"cannot store the model in the cache {folder}: {_reason(error)}")
+        except (pickle.PicklingError, TypeError, AttributeError):
+            pass  # a model holding something pickle cannot write is simply not cached
     return model, numeric
 
 
-def _read(entry: Path):
+def _reason(error: Exception) -> str:
+    return str(error) if isinstance(error, Untrusted) else (error.strerror or str(error))
+
+
+def _trusted_folder(folder: Path) -> None:
+    """Make the folder (0700) if need be; refuse one the caller does not own or that others
+    may write (with a shared ``ALRUN_CACHE_DIR`` they could plant entries)."""
+    folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+    _check_owner(os.stat(folder), "the folder")
+    if not os.path.isdir(folder):
+        raise Untrusted("it is not a folder")
+
+
+def _check_owner(info: os.stat_result, what: str) -> None:
+    if hasattr(os, "getuid") and info.st_uid != os.getuid():
+        raise Untrusted(f"{what} belongs to another user (uid {info.st_uid})")
+    if info.st_mode & OTHERS_WRITE:
+        raise Untrusted(f"other users may write {what} (mode {stat.S_IMODE(info.st_mode):04o})")
+
+
+def _read(entry: Path, warn):
+    """The entry's ``(model, numeric)``, or None for a miss (absent, damaged, stale, or
+    refused as untrusted, which ``warn`` says)."""
     from .backends.numeric import compile_model
 
     try:
-        with open(entry, "rb") as handle:
-            model, source = pickle.load(handle)
-    except (OSError, EOFError, ValueError, TypeError, AttributeError, ImportError,
-            IndexError, pickle.UnpicklingError):  # a missing, damaged or stale entry: a miss
+        data = _read_bytes(entry)
+    except FileNotFoundError:
         return None
-    return model, (compile_model(model, source) if model.has_dynamics else None)
+    except (OSError, Untrusted) as error:
+        warn(f"not reading the cache entry {entry}: {_reason(error)}")
+        return None
+    try:
+        model, source, depends = pickle.loads(data)
+        if any(_digest(Path(file)) != digest for file, digest in depends):
+            return None  # an included file changed
+        return model, (compile_model(model, source) if model.has_dynamics else None)
+    except Exception:  # noqa: BLE001 (a damaged or stale entry, however it fails, is a miss)
+        return None
+
+
+def _read_bytes(entry: Path) -> bytes:
+    """The entry's bytes, opened without following a symlink and checked to be the
+    caller's own regular file that no one else may write."""
+    flags = os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)
+    handle = os.open(entry, flags)
+    with os.fdopen(handle, "rb") as stream:
+        info = os.fstat(handle)
+        if not stat.S_ISREG(info.st_mode):
+            raise Untrusted("it is not a regular file")
+        _check_owner(info, "the entry")
+        if info.st_size > MAX_ENTRY_BYTES:
+            raise Untrusted(f"it is larger than {MAX_ENTRY_BYTES} bytes")
+        return stream.read(MAX_ENTRY_BYTES + 1)
+
+
+def _digest(file: Path) -> str | None:
+    try:
+        return hashlib.sha256(file.read_bytes()).hexdigest()
+    except OSError:
+        return None
 
 
 def _write(entry: Path, model, numeric) -> None:
+    """Store the entry through a ``mkstemp`` file (0600, created exclusively) and a rename."""
     from .api import transcript
 
     slim = dataclasses.replace(model, workspace=None, results=[], log=transcript(model))
-    data = (slim, numeric.source if numeric else None)
-    temporary = entry.with_suffix(f".{os.getpid()}.tmp")
+    depends = [(str(file), _digest(Path(file))) for file in model.files]
+    data = pickle.dumps((slim, numeric.source if numeric else None, depends),
+                        protocol=pickle.HIGHEST_PROTOCOL)
+    handle, temporary = tempfile.mkstemp(dir=entry.parent, prefix=f".{entry.stem}.",
+                                         suffix=".tmp")
     try:
-        entry.parent.mkdir(parents=True, exist_ok=True)
-        with open(temporary, "wb") as handle:
-            pickle.dump(data, handle, protocol=pickle.HIGHEST_PROTOCOL)
+        with os.fdopen(handle, "wb") as stream:
+            stream.write(data)
         os.replace(temporary, entry)
-    except (OSError, pickle.PicklingError, TypeError, AttributeError):
-        temporary.unlink(missing_ok=True)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise

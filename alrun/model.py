@@ -62,6 +62,7 @@ class Model:
     path: str = "<script>"  # the script's file, for back ends that name it
     constraints: list = field(default_factory=list)  # configuration constraints, = 0
     algebraic: tuple | None = None  # CODE ALGEBRAIC/NONLINEAR: (kind, equations, unknowns)
+    files: list = field(default_factory=list)  # other files read (macro files), for the cache
 
     @property
     def unknowns(self) -> list:

@@ -5,18 +5,25 @@ own problems, 2 for usage, never 3 (alrun's bug), never a hang, a traceback, cod
 from a name, or a half-written file.  docs/security.md is the trust model these enforce.
 """
 
+import dataclasses
 import os
+import pickle
+import stat
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from conftest import PROJECT2
 from test_errors import WITH_K, assert_clean_failure, files, run
 
-from alrun import api
+from alrun import api, cache
 from alrun.cli import main
 from alrun.outputs.table import read_table
+
+PROJECT_TEXT = PROJECT2.read_text()
+
 
 # ------------------------------------------------ item 5, 6: sizes and digits
 BOUNDED = [
@@ -138,3 +145,125 @@ def test_a_constant_named_underscore_keeps_its_value_in_the_emitted_program(tmp_
                     "--outdir", str(program)], check=True)
     np.testing.assert_allclose(read_table(program / "case.1")[2], read_table(out / "case.1")[2],
                                rtol=1e-5, atol=1e-8)
+
+
+# ------------------------------------------------------- item 2: the cache
+class _Plant:
+    """A pickle that, when loaded, creates the file ``marker`` (code run by the cache)."""
+
+    def __init__(self, marker):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return (open, (self.marker, "w"))
+
+
+@pytest.fixture
+def shared(tmp_path, monkeypatch):
+    """A cache folder, the entry's path for project2, the planted pickle and its marker."""
+    folder = tmp_path / "cache"
+    folder.mkdir(mode=0o700)
+    monkeypatch.setenv("ALRUN_CACHE_DIR", str(folder))
+    monkeypatch.setattr(cache, "SAID", set())
+    entry = folder / f"{cache.key(PROJECT_TEXT, str(PROJECT2))}.pickle"
+    marker = tmp_path / "PWNED"
+    return folder, entry, pickle.dumps(_Plant(marker)), marker
+
+
+def _load_warnings(capsys):
+    model, _ = cache.load(PROJECT_TEXT, str(PROJECT2))
+    return model, [line for line in capsys.readouterr().err.splitlines() if line]
+
+
+def test_a_planted_entry_in_a_world_writable_folder_is_not_loaded(shared, capsys):
+    folder, entry, planted, marker = shared
+    folder.chmod(0o777)
+    entry.write_bytes(planted)
+    model, said = _load_warnings(capsys)
+    assert not marker.exists() and model.workspace is not None  # derived afresh
+    assert said == [(f"warning: not using the model cache {folder}: other users may write "
+                     "the folder (mode 0777)")]
+    assert entry.read_bytes() == planted  # nor is anything written there
+    _, said = _load_warnings(capsys)
+    assert said == []  # the warning is said once
+
+
+@pytest.mark.skipif(not hasattr(os, "chown") or os.geteuid() != 0,
+                    reason="planting a file owned by another user needs root")
+def test_an_entry_owned_by_another_user_is_not_loaded(shared, capsys):
+    _, entry, planted, marker = shared
+    entry.write_bytes(planted)
+    os.chown(entry, 12345, 12345)
+    model, said = _load_warnings(capsys)
+    assert not marker.exists() and model.workspace is not None
+    assert said == [(f"warning: not reading the cache entry {entry}: the entry belongs to "
+                     "another user (uid 12345)")]
+
+
+@pytest.mark.parametrize("plant", ["group-writable", "symlink"])
+def test_an_entry_others_could_have_written_is_not_loaded(shared, capsys, plant):
+    folder, entry, planted, marker = shared
+    if plant == "symlink":  # the entry a link to a file the attacker controls
+        (folder.parent / "elsewhere").write_bytes(planted)
+        entry.symlink_to(folder.parent / "elsewhere")
+    else:
+        entry.write_bytes(planted)
+        entry.chmod(0o664)
+    model, said = _load_warnings(capsys)
+    assert not marker.exists() and model.workspace is not None
+    assert len(said) == 1 and said[0].startswith(f"warning: not reading the cache entry {entry}")
+
+
+def test_the_temporary_file_follows_no_planted_symlink(shared):
+    """The old temporary name was predictable (``<key>.<pid>.tmp``): a symlink planted there
+    made the cache overwrite any file the caller may write."""
+    folder, entry, _, _ = shared
+    victim = folder.parent / "victim.txt"
+    victim.write_text("precious\n")
+    entry.with_suffix(f".{os.getpid()}.tmp").symlink_to(victim)
+    cache.load(PROJECT_TEXT, str(PROJECT2))
+    assert victim.read_text() == "precious\n"
+    assert cache.load(PROJECT_TEXT, str(PROJECT2))[0].workspace is None  # stored and read
+
+
+def test_a_new_cache_folder_is_private(tmp_path, monkeypatch):
+    folder = tmp_path / "new" / "cache"
+    monkeypatch.setenv("ALRUN_CACHE_DIR", str(folder))
+    cache.load(PROJECT_TEXT, str(PROJECT2))
+    assert stat.S_IMODE(folder.stat().st_mode) == 0o700
+    (entry,) = folder.glob("*.pickle")
+    assert stat.S_IMODE(entry.stat().st_mode) == 0o600
+
+
+def test_a_cache_folder_that_is_a_file_is_skipped_with_one_warning(tmp_path, monkeypatch):
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("")
+    monkeypatch.setenv("ALRUN_CACHE_DIR", str(blocker))
+    monkeypatch.setattr(cache, "SAID", set())
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, [str(PROJECT2), "--tfinal", "0", "-q", "--outdir", str(out)])
+    assert result.exit_code == 0, result.output
+    assert result.stderr.count("warning: not using the model cache") == 1
+    assert sorted(p.name for p in out.iterdir()) == ["project2.1", "project2.all"]
+
+
+def test_a_damaged_module_in_an_entry_is_a_miss(shared):
+    """A valid pickle whose module text does not compile: it was exit 3 (SyntaxError)."""
+    _, entry, _, _ = shared
+    model, _ = cache.load(PROJECT_TEXT, str(PROJECT2))
+    slim = dataclasses.replace(model, workspace=None, results=[])
+    entry.write_bytes(pickle.dumps((slim, "def bind(:\n", [])))
+    assert cache.load(PROJECT_TEXT, str(PROJECT2))[0].workspace is not None
+
+
+def test_an_entry_is_stale_once_a_file_it_was_read_from_changes(shared, tmp_path):
+    """A macro file the script includes changes the model: the entry records its hash."""
+    _, entry, _, _ = shared
+    macro = tmp_path / "contact.a"
+    macro.write_text("% version 1\n")
+    model, numeric = cache.load(PROJECT_TEXT, str(PROJECT2))
+    model.files = [str(macro)]
+    cache._write(entry, model, numeric)
+    assert cache.load(PROJECT_TEXT, str(PROJECT2))[0].workspace is None  # a hit
+    macro.write_text("% version 2\n")
+    assert cache.load(PROJECT_TEXT, str(PROJECT2))[0].workspace is not None  # a miss
