@@ -18,12 +18,14 @@ import stat
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from .backends.simulate import Inputs, Run, resolve_inputs, run
 from .errors import AlrunError, UsageError
 from .language.diagnostics import did_you_mean, evaluation_guard
 from .limits import MAX_SCRIPT_BYTES
 from .model import Model
-from .outputs.table import write_atomic
+from .outputs.table import atomic, write_atomic
 
 
 def read_script(path) -> str:
@@ -218,6 +220,67 @@ def save(model: Model, result: Run, outputs: Outputs = Outputs(), stem: str | No
     return files
 
 
+@dataclass
+class Written:
+    """What a run wrote: its files, its number of rows, its last row (name -> value) and the
+    columns that went NaN or infinite (name -> the time it first did)."""
+
+    files: list
+    rows: int
+    last: dict
+    not_finite: dict
+
+
+def run_and_save(model: Model, inputs: Inputs, numeric=None, outputs: Outputs = Outputs(),
+                 stem: str | None = None, script: str = "", changes: dict | None = None,
+                 progress=None) -> Written:
+    """Run what the script asks for and write its outputs (``save``), as the CLI does.
+
+    Autolev and CSV tables are written row by row as the simulation computes them, so a
+    10^7-row run holds one row in memory, not 2 GB; the file appears, complete, only at
+    the end.  JSON (a column a line) and plots need every row: those runs collect them.
+    """
+    from .backends.simulate import rows
+    from .outputs.formats import table_format
+
+    kind = table_format(outputs.format)
+    names = [c.name for c in model.columns]
+    if model.algebraic is not None or outputs.plot or kind.row is None:
+        result = run_inputs(model, inputs, numeric, progress)
+        files = save(model, result, outputs, stem, script, changes)
+        times = result.times if result.times is not None else [None] * len(result.rows)
+        return _tally(files, names, zip(times, result.rows))
+    Path(outputs.outdir).mkdir(parents=True, exist_ok=True)
+    path = Path(outputs.outdir) / f"{stem or model.name}{kind.suffix}"
+    try:
+        with atomic(path) as stream:
+            stream.write(kind.head(path.name, names, [c.unit for c in model.columns]))
+            written = _tally([path], names, _each(rows(model, inputs, numeric, progress),
+                                                  lambda row: stream.write(kind.row(row))))
+    except OSError as error:
+        raise UsageError(f"cannot write it ({error.strerror or error})", file=str(path)) from None
+    return written
+
+
+def _each(pairs, action):
+    """``pairs`` passed on, calling ``action(row)`` on each ``(t, row)`` first."""
+    for t, row in pairs:
+        action(row)
+        yield t, row
+
+
+def _tally(files: list, names: list, pairs) -> Written:
+    """Count the rows, keep the last, and note where each column first is not finite."""
+    count, last, not_finite = 0, None, {}
+    for t, row in pairs:
+        count, last = count + 1, row
+        if not np.isfinite(row).all():
+            for i in np.flatnonzero(~np.isfinite(row)):
+                not_finite.setdefault(names[i], t)
+    return Written(files, count, dict(zip(names, last.tolist())) if last is not None else {},
+                   not_finite)
+
+
 def _backend(kind: str):
     """The ``alrun.outputs.emit`` back end for ``kind``, or a clear error if there is none."""
     try:
@@ -268,5 +331,5 @@ def write_transcript(model: Model, script, outdir=".") -> Path:
 
 
 __all__ = ["Inputs", "Model", "Outputs", "Run", "code_note", "emit", "load", "loads",
-           "resolve_inputs", "run_inputs", "save", "simulate", "solve", "transcript",
+           "resolve_inputs", "run_and_save", "run_inputs", "save", "simulate", "solve", "transcript",
            "write_program", "write_table", "write_transcript"]

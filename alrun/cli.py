@@ -56,20 +56,22 @@ def _files_note(files: list) -> str:
     return f"{len(files)} file{'s' * (len(files) != 1)} ({shown}{more})"
 
 
-def _echo_table(result, path, table_format: str) -> None:
-    """The table on stdout: Autolev's rows and note, or the CSV/JSON file's text."""
-    if table_format != "autolev":
-        click.echo(path.read_text(encoding="utf-8"), nl=False)
-        return
-    from .outputs.table import format_row, heading
-
-    click.echo(heading(result.names, result.units), nl=False)
-    click.echo("".join(format_row(r) for r in result.rows), nl=False)
-    click.echo(f"\n Output is in the file {path}")
+def _echo_table(path, table_format: str) -> None:
+    """The table on stdout, read back from its file a block at a time (a long run's rows
+    are never all in memory): Autolev's heading, rows and note, or the CSV/JSON text."""
+    with open(path, encoding="utf-8") as stream:
+        if table_format == "autolev":  # without the "% FILE: name" and "%" lines
+            stream.readline()
+            stream.readline()
+        while block := stream.read(2**20):
+            click.echo(block, nl=False)
+    if table_format == "autolev":
+        click.echo(f"\n Output is in the file {path}")
 
 
 def _single(model, numeric, overrides, outputs, script, quiet, show_progress, strict):
-    """One run: warn about missing inputs, simulate (with a bar if long), write, echo."""
+    """One run: warn about missing inputs, simulate (with a bar if long) writing the table
+    as it goes, warn about columns that are not finite, echo."""
     from . import api
     from .backends.simulate import resolve_inputs, violated_constraints
     from .progress import LazyBar
@@ -80,14 +82,23 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
         click.echo(f"warning: the configuration constraint {constraint} = 0 is {residual:g} "
                    "at the start; the run keeps that error", err=True)
     with LazyBar(100, "simulating", enabled=show_progress) as bar:
-        result = api.run_inputs(model, inputs, numeric, progress=bar.fraction)
-    files = api.save(model, result, outputs, script=script.name, changes=overrides)
-    note = api.code_note(model, files[0])
+        written = api.run_and_save(model, inputs, numeric, outputs, script=script.name,
+                                   changes=overrides, progress=bar.fraction)
+    _warn_not_finite(written.not_finite)
+    note = api.code_note(model, written.files[0])
     if note and not quiet:
         click.echo(note, err=True)
     if not quiet:
-        _echo_table(result, files[0], outputs.format)
-    return files, len(result.rows)
+        _echo_table(written.files[0], outputs.format)
+    return written.files, written.rows
+
+
+def _warn_not_finite(columns: dict) -> None:
+    """One warning per column holding NaN or infinity, with the time it first did."""
+    for name, t in columns.items():
+        when = f" from t = {t:g}" if t is not None else ""
+        click.echo(f"warning: the column {name} is NaN or infinite{when} (the equations left "
+                   "their domain or overflowed)", err=True)
 
 
 def _sweep(model, overrides, sweeps, jobs, outputs, script, quiet, show_progress, strict):

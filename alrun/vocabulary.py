@@ -49,10 +49,7 @@ def _truncate(x):
 
 
 def _factorial(x):
-    """FACTORIAL of a whole number (of at most ``MAX_FACTORIAL``: 10^7! takes hours).  Of a
-    name it is refused: no simulation can evaluate the factorial of a variable."""
-    if not x.is_number:
-        raise AlrunError(f"FACTORIAL({x}) needs a whole number, not a name")
+    """FACTORIAL, refusing whole numbers over ``MAX_FACTORIAL`` (10^7! takes hours)."""
     if x.is_Integer and x > MAX_FACTORIAL:
         raise AlrunError(f"FACTORIAL({x}) is too large; alrun computes factorials of whole "
                          f"numbers up to {MAX_FACTORIAL}")

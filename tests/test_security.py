@@ -6,6 +6,8 @@ from a name, or a half-written file.  docs/security.md is the trust model these 
 """
 
 import dataclasses
+import errno
+import math
 import os
 import pickle
 import stat
@@ -267,3 +269,124 @@ def test_an_entry_is_stale_once_a_file_it_was_read_from_changes(shared, tmp_path
     assert cache.load(PROJECT_TEXT, str(PROJECT2))[0].workspace is None  # a hit
     macro.write_text("% version 2\n")
     assert cache.load(PROJECT_TEXT, str(PROJECT2))[0].workspace is not None  # a miss
+
+
+# --------------------------------------------------- item 3: bounded runs
+UNBOUNDED = [
+    (["--set", "TINITIAL=1", "--tfinal", "0"], "TFINAL = 0 is before TINITIAL = 1"),
+    (["--set", "TINITIAL=1e20", "--set", "TFINAL=2e20", "--set", "INTEGSTP=1"],
+     "INTEGSTP = 1 is too small for times near 2e+20"),
+    (["--set", "INTEGSTP=1e-300"], "INTEGSTP = 1e-300 is too small for times near 1"),
+    (["--tfinal", "1e9", "--set", "INTEGSTP=1"],
+     "is 1e+09 steps of INTEGSTP = 1; alrun runs at most 1e+08 steps"),
+    (["--set", "INTEGSTP=0"], "INTEGSTP must be positive, not 0"),
+    (["--set", "PRINTINT=0"], "PRINTINT must be a whole number of steps, at least 1, not 0"),
+    (["--set", "PRINTINT=2.5"], "PRINTINT must be a whole number of steps, at least 1, not 2.5"),
+    (["--set", "ABSERR=0", "--set", "RELERR=0"], "ABSERR must be positive, not 0"),
+    (["--set", "RELERR=-1"], "RELERR must be positive, not -1"),
+]
+
+
+@pytest.mark.parametrize("options, words", UNBOUNDED)
+def test_integrator_settings_that_never_end_are_refused(tmp_path, options, words):
+    """Each of these ran forever, ran without time advancing, or ran meaning nothing."""
+    result, out = run(tmp_path, WITH_K, *options)
+    assert result.exit_code == 1, result.output
+    assert "case.al: error: " in result.stderr and words in result.stderr
+    assert len(result.stderr.splitlines()) == 1
+    assert files(out) == ["case.all"]
+
+
+def test_an_input_tfinal_of_1e400_is_an_error_on_its_line(tmp_path):
+    text = WITH_K.replace("TFINAL = 1", "TFINAL = 1e400")
+    result, _out = run(tmp_path, text)
+    assert result.exit_code == 1
+    assert "INPUT TFINAL = 1.00E+400 is not a finite floating-point number" in result.stderr
+
+
+def test_the_table_is_written_as_the_run_goes(tmp_path, monkeypatch):
+    """Rows go to the (hidden, temporary) table file as they are computed, not at the end."""
+    from alrun.backends import simulate
+
+    produce, seen = simulate.rows, {}
+
+    def watched(*args, **kwargs):
+        for count, pair in enumerate(produce(*args, **kwargs)):
+            if count == 3000:
+                (temporary,) = (tmp_path / "out").glob(".case.1.*.tmp")
+                seen["size"] = temporary.stat().st_size
+                seen["table"] = (tmp_path / "out" / "case.1").exists()
+            yield pair
+
+    monkeypatch.setattr(simulate, "rows", watched)
+    result, out = run(tmp_path, WITH_K, "--set", "TFINAL=400", "--set", "k=0")
+    assert result.exit_code == 0, result.output
+    assert seen["size"] > 2000 * 3 * 15 and not seen["table"]
+    assert len(read_table(out / "case.1")[2]) == 4001
+
+
+def test_a_failing_long_run_leaves_no_table_and_no_temporary(tmp_path):
+    result, out = run(tmp_path, WITH_K, "--set", "TFINAL=10")  # fails at t = 0.5
+    assert result.exit_code == 1
+    assert files(out) == ["case.all"]
+
+
+def test_a_column_that_goes_nan_is_warned_about(tmp_path):
+    text = WITH_K.replace("OUTPUT t, q, u", "W = LOG(0.05 - q)\nOUTPUT t, q, u, W")
+    result, _out = run(tmp_path, text, "--set", "k=0", "--set", "TFINAL=0.2")
+    assert result.exit_code == 0, result.output
+    assert result.stderr == ("warning: the column W is NaN or infinite from t = 0.1 (the "
+                             "equations left their domain or overflowed)\n")
+
+
+def test_a_temporary_left_by_a_killed_run_is_removed_by_the_next(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    dead = out / ".case.1.4194305.k1ll3d.tmp"  # beyond Linux's largest pid: no such process
+    alive = out / f".case.1.{os.getpid()}.wr1t1ng.tmp"  # a run still writing: left alone
+    dead.write_text("")
+    alive.write_text("")
+    result, _ = run(tmp_path, WITH_K, "--set", "TFINAL=0.1")
+    assert result.exit_code == 0, result.output
+    assert files(out) == [alive.name, "case.1", "case.all"]
+
+
+@pytest.mark.parametrize("failing, error", [
+    ("replace", OSError(errno.ENOSPC, "No space left on device")),
+    ("mkstemp", PermissionError(errno.EACCES, "Permission denied")),
+])
+def test_a_write_error_names_the_output_not_its_temporary(tmp_path, monkeypatch, failing, error):
+    """A full disk while writing the .all named the script; a refused folder the temporary."""
+    from alrun.outputs import table
+
+    module = table.os if failing == "replace" else table.tempfile
+
+    def fail(*args, **kwargs):
+        error.filename = str(tmp_path / "out" / ".case.all.123.abcdefgh.tmp")
+        raise error
+
+    monkeypatch.setattr(module, failing, fail)
+    result, out = run(tmp_path, WITH_K, "--set", "TFINAL=0.1")
+    assert result.exit_code == 2
+    assert result.stderr == f"{out / 'case.all'}: error: cannot write it ({error.strerror})\n"
+    assert files(out) == []
+
+
+def test_factorial_of_a_variable_in_a_force_simulates_as_gamma(tmp_path):
+    """It was exit 3: math.factorial refuses floats.  FACTORIAL(q) = gamma(q + 1)."""
+    text = WITH_K.replace("k*u^3*N1>", "k*FACTORIAL(q)*N1>")
+    result, out = run(tmp_path, text, "--set", "TFINAL=0.2")
+    assert result.exit_code == 0, result.output
+    q = read_table(out / "case.1")[2][-1, 1]
+    # q' = u, u' = k*q!/m = gamma(q + 1) with k = m = u(0) = 1: between gamma(1.2) = 0.918
+    # and gamma(1) = 1 while q < 0.22, so q(0.2) = 0.2 + 0.02 * (0.918 ... 1).
+    assert 0.2 + 0.02 * math.gamma(1.22) < q < 0.2 + 0.02 * 1.0
+
+
+def test_an_imaginary_unit_in_a_force_is_the_scripts_error(tmp_path):
+    text = WITH_K.replace("CONSTANTS k, m", "CONSTANTS k, m\nIMAGINARY J").replace(
+        "k*u^3*N1>", "J*k*u*N1>")
+    result, out = run(tmp_path, text, "--set", "TFINAL=0.1")
+    assert result.exit_code == 1, result.output
+    assert "it holds the imaginary unit (a name declared IMAGINARY)" in result.stderr
+    assert files(out) == []

@@ -76,13 +76,17 @@ class Names:
         return thing.name if thing.is_Symbol else thing.func.__name__
 
     def plain(self, expr) -> sp.Expr:
-        """``expr`` with functions of time replaced by their plain symbols."""
+        """``expr`` with functions of time replaced by their plain symbols, and the
+        factorial of a variable as ``gamma(x + 1)`` (``math.factorial`` takes integers)."""
         expr = sp.S(expr)
         derivatives = sorted(expr.atoms(sp.Derivative), key=sp.default_sort_key)
         if derivatives:
             raise AlrunError(f"cannot write code for {derivatives[0]}: the equations still "
                              "hold a time derivative")
-        return expr.xreplace(self.symbols)
+        if expr.has(sp.I):
+            raise AlrunError(f"cannot simulate {expr}: it holds the imaginary unit (a name "
+                             "declared IMAGINARY); the equations of motion must be real")
+        return expr.xreplace(self.symbols).replace(sp.factorial, lambda x: sp.gamma(x + 1))
 
 
 def identifier(name: str) -> str:

@@ -9,12 +9,14 @@ on plain floats (``integrate.py``; a test holds the two together).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import AlrunError
+from ..limits import MAX_STEPS, MIN_RELATIVE_STEP
 from ..model import Model, degree_factor, settings
 from .integrate import StepTooSmall, integrate
 from .numeric import Numeric, compile_model
@@ -149,40 +151,35 @@ class Run:
 
 def run(model: Model, inputs: Inputs, numeric: Numeric | None = None,
         progress: Callable[[float], None] | None = None) -> Run:
-    """Integrate ``model`` from ``inputs`` with Autolev's driver loop.
+    """Integrate ``model`` from ``inputs`` with Autolev's driver loop; every row, in memory.
 
     ``progress``, if given, is called after every step with the fraction of the time
     span done (0 to 1), for a progress bar.
     """
+    produced = list(rows(model, inputs, numeric, progress))
+    return Run([c.name for c in model.columns], [c.unit for c in model.columns],
+               np.array([row for _, row in produced]), np.array([t for t, _ in produced]))
+
+
+def rows(model: Model, inputs: Inputs, numeric: Numeric | None = None,
+         progress: Callable[[float], None] | None = None) -> Iterator[tuple[float, np.ndarray]]:
+    """Autolev's driver loop, yielding ``(t, row)`` as each row is computed, so that a long
+    run can be written to its table without holding its rows (``run`` collects them)."""
     if not model.has_dynamics:
         raise AlrunError("the script has no equations of motion to simulate (no KANE())")
-    numeric = numeric or compile_model(model)
     s = inputs.settings
+    check_settings(s)
+    numeric = numeric or compile_model(model)
     t0, tf, h = s["tinitial"], s["tfinal"], s["integstp"]
-    if h <= 0:
-        raise AlrunError(f"INTEGSTP must be positive, not {h:g}")
-    p, y, t = inputs.parameters, inputs.state.tolist(), t0
-    rows, times, counter = [], [], 0
-
-    try:
-        derivative, outputs = numeric.bind(p)
-        finite = bool(np.all(np.isfinite(derivative(t0, y))))
-    except ARITHMETIC:  # plain floats raise where NumPy would give inf or nan
-        finite = False
-    if not finite:
-        raise AlrunError(f"the equations of motion are not finite at the initial state "
-                         f"(t = {t0:g}); check the INPUT values"
-                         + (f" ({', '.join(inputs.missing)} defaulted to 0.0)" if inputs.missing
-                            else ""))
-
+    y, t, counter = inputs.state.tolist(), t0, 0
+    derivative, outputs = _start(numeric, inputs)
     while True:
-        if (tf >= t0 and t + 0.01 * h >= tf) or (tf <= t0 and t + 0.01 * h <= tf):
+        if t + 0.01 * h >= tf:
             counter = -1
         if counter <= 0.01:
-            rows.append(np.array(outputs(t, y), dtype=float) * numeric.factors)
-            times.append(t)
+            yield t, np.array(outputs(t, y), dtype=float) * numeric.factors
             if counter == -1:
-                break
+                return
             counter = s["printint"]
         try:
             t, y, _ = integrate(derivative, t, y, t + h, s["relerr"], s["abserr"], h)
@@ -193,6 +190,52 @@ def run(model: Model, inputs: Inputs, numeric: Numeric | None = None,
                              f"overflowed or left the equations' domain ({error})") from None
         counter -= 1
         if progress is not None:
-            progress(min((t - t0) / (tf - t0), 1.0))
-    return Run([c.name for c in model.columns], [c.unit for c in model.columns], np.array(rows),
-               np.array(times))
+            progress(min((t - t0) / (tf - t0), 1.0) if tf > t0 else 1.0)
+
+
+def _start(numeric: Numeric, inputs: Inputs):
+    """The bound ``(rhs, outputs)``, refusing equations not finite at the initial state."""
+    t0 = inputs.settings["tinitial"]
+    try:
+        derivative, outputs = numeric.bind(inputs.parameters)
+        finite = bool(np.all(np.isfinite(derivative(t0, inputs.state.tolist()))))
+    except ARITHMETIC:  # plain floats raise where NumPy would give inf or nan
+        finite = False
+    if not finite:
+        raise AlrunError(f"the equations of motion are not finite at the initial state "
+                         f"(t = {t0:g}); check the INPUT values"
+                         + (f" ({', '.join(inputs.missing)} defaulted to 0.0)" if inputs.missing
+                            else ""))
+    return derivative, outputs
+
+
+def check_settings(s: dict) -> None:
+    """Refuse integrator settings with which the run would never end, or mean nothing.
+
+    Autolev's loop steps from TINITIAL by INTEGSTP until TFINAL: a span the steps cannot
+    cross (TFINAL before TINITIAL, a step too small for the time's digits, more than
+    ``MAX_STEPS`` steps), a PRINTINT below 1 or tolerances of 0 are the script's mistakes.
+    """
+    for name, value in s.items():
+        if not math.isfinite(value):
+            raise AlrunError(f"{name.upper()} = {value:g} is not a finite number")
+    t0, tf, h, every = s["tinitial"], s["tfinal"], s["integstp"], s["printint"]
+    if h <= 0:
+        raise AlrunError(f"INTEGSTP must be positive, not {h:g}")
+    if tf < t0:
+        raise AlrunError(f"TFINAL = {tf:g} is before TINITIAL = {t0:g}; Autolev's programs "
+                         "integrate forward in time (give TFINAL >= TINITIAL)")
+    if h < MIN_RELATIVE_STEP * max(abs(t0), abs(tf)):
+        raise AlrunError(f"INTEGSTP = {h:g} is too small for times near "
+                         f"{max(abs(t0), abs(tf)):g}: the time would hardly advance (INTEGSTP "
+                         f"must be at least {MIN_RELATIVE_STEP:g} of |TINITIAL| and |TFINAL|)")
+    if (tf - t0) / h > MAX_STEPS:
+        raise AlrunError(f"TFINAL - TINITIAL = {tf - t0:g} is {(tf - t0) / h:.3g} steps of "
+                         f"INTEGSTP = {h:g}; alrun runs at most {MAX_STEPS:.0e} steps (make "
+                         "INTEGSTP larger or the time span shorter)")
+    if every < 1 or every != int(every):
+        raise AlrunError(f"PRINTINT must be a whole number of steps, at least 1, not {every:g}")
+    for name in ("abserr", "relerr"):
+        if s[name] <= 0:
+            raise AlrunError(f"{name.upper()} must be positive, not {s[name]:g} (the error "
+                             "test divides by ABSERR + RELERR * |state|)")

@@ -20,16 +20,28 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import UsageError
-from .table import format_table, read_table
+from .table import format_row, format_table, read_table, table_head
+
+
+def csv_head(filename: str, names: list, units: list) -> str:
+    """The header row of names."""
+    return _csv_line(names)
+
+
+def csv_row(row) -> str:
+    """One row of numbers, each in Python's shortest exact spelling."""
+    return _csv_line([repr(float(x)) for x in row])
+
+
+def _csv_line(cells: list) -> str:
+    stream = io.StringIO()
+    csv.writer(stream, lineterminator="\n").writerow(cells)
+    return stream.getvalue()
 
 
 def csv_text(filename: str, names: list, units: list, rows) -> str:
     """A header row of names, then one row of numbers per printed time."""
-    stream = io.StringIO()
-    writer = csv.writer(stream, lineterminator="\n")
-    writer.writerow(names)
-    writer.writerows([repr(float(x)) for x in row] for row in rows)
-    return stream.getvalue()
+    return csv_head(filename, names, units) + "".join(csv_row(row) for row in rows)
 
 
 def read_csv(path) -> tuple[list, list, np.ndarray]:
@@ -57,14 +69,19 @@ def read_json(path) -> tuple[list, list, np.ndarray]:
 
 @dataclass(frozen=True)
 class Format:
+    """A table format.  ``head`` and ``row`` (the text before the rows, and one row's) are
+    given for formats written row by row as a run goes; JSON, a column a line, is not."""
+
     suffix: str
     write: Callable[[str, list, list, np.ndarray], str]
     read: Callable[[Path], tuple]
+    head: Callable[[str, list, list], str] | None = None
+    row: Callable[[object], str] | None = None
 
 
 FORMATS = {
-    "autolev": Format(".1", format_table, read_table),
-    "csv": Format(".csv", csv_text, read_csv),
+    "autolev": Format(".1", format_table, read_table, table_head, format_row),
+    "csv": Format(".csv", csv_text, read_csv, csv_head, csv_row),
     "json": Format(".json", json_text, read_json),
 }
 

@@ -7,8 +7,11 @@ users comparing runs).
 
 from __future__ import annotations
 
+import glob
 import os
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -35,26 +38,73 @@ def format_row(values) -> str:
     return "".join(CELL_FORMAT % v for v in values) + "\n"
 
 
+def table_head(filename: str, names: list, units: list) -> str:
+    """The ``.1`` file's text before its rows."""
+    return f"% FILE: {filename}\n%\n{heading(names, units)}"
+
+
 def format_table(filename: str, names: list, units: list, rows) -> str:
     """The whole ``.1`` file as Autolev wrote it."""
-    body = "".join(format_row(r) for r in rows)
-    return f"% FILE: {filename}\n%\n{heading(names, units)}{body}"
+    return table_head(filename, names, units) + "".join(format_row(r) for r in rows)
+
+
+@contextmanager
+def atomic(path: Path, binary: bool = False) -> Iterator:
+    """A stream on a new temporary file beside ``path``, renamed to ``path`` when the block
+    ends: a table streamed row by row appears only once complete, and never half-written.
+
+    The temporary, ``.NAME.PID.xxxxxxxx.tmp``, is removed when the block raises (an error,
+    Ctrl-C, SIGTERM made an exception by the CLI); one left by a killed process (SIGKILL) is
+    removed by the next write of ``path``.  An ``OSError`` names ``path``, never the
+    temporary.
+    """
+    path = Path(path)
+    _remove_stale(path)
+    try:
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.{os.getpid()}.",
+                                             suffix=".tmp")
+    except OSError as error:
+        raise _naming(error, path) from None
+    try:
+        with (os.fdopen(handle, "wb") if binary else
+              os.fdopen(handle, "w", encoding="utf-8", newline="\n")) as stream:
+            yield stream
+        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; outputs are ordinary files
+        os.replace(temporary, path)
+    except BaseException as error:
+        Path(temporary).unlink(missing_ok=True)
+        if isinstance(error, OSError):
+            raise _naming(error, path) from None
+        raise
 
 
 def write_atomic(path: Path, text: str | bytes) -> None:
     """Write ``text`` (or bytes: an image) to ``path`` through a temporary file and a rename."""
-    path = Path(path)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    binary = isinstance(text, bytes)
+    with atomic(path, isinstance(text, bytes)) as stream:
+        stream.write(text)
+
+
+def _naming(error: OSError, path: Path) -> OSError:
+    """The same error about ``path`` (a full disk or a read-only folder is the output's)."""
+    return OSError(error.errno, error.strerror or str(error), str(path))
+
+
+def _remove_stale(path: Path) -> None:
+    """Remove the temporaries of ``path`` whose process is gone (killed while writing)."""
+    for leftover in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
+        pid = leftover.name[len(path.name) + 2:].split(".", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            leftover.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
     try:
-        with (os.fdopen(handle, "wb") if binary else
-              os.fdopen(handle, "w", encoding="utf-8", newline="\n")) as stream:
-            stream.write(text)
-        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; outputs are ordinary files
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 def _umask() -> int:
