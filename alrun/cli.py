@@ -7,7 +7,10 @@ message on stderr, never a traceback; ``--debug`` shows it for bug reports.
 
 from __future__ import annotations
 
+import re
+import signal
 import sys
+import threading
 import time
 import warnings
 from pathlib import Path
@@ -15,6 +18,24 @@ from pathlib import Path
 import click
 
 from . import __version__
+
+#: Control characters other than tab and newline: a comment or a file name holding
+#: terminal escapes must not drive the user's terminal when alrun prints it.
+CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+
+
+def _echo(text: str, err: bool = False, nl: bool = True) -> None:
+    """``click.echo`` with control characters shown as ``\\x1b`` rather than sent raw."""
+    click.echo(CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}", text), err=err, nl=nl)
+
+
+class Stopped(BaseException):
+    """SIGTERM, raised where the program is, so that unfinished output files are removed
+    (``table.atomic``) and a sweep stops its workers, as for Ctrl-C."""
+
+
+def _stop(signum, frame):
+    raise Stopped()
 
 
 def _parse_set(ctx, param, values):
@@ -64,9 +85,9 @@ def _echo_table(path, table_format: str) -> None:
             stream.readline()
             stream.readline()
         while block := stream.read(2**20):
-            click.echo(block, nl=False)
+            _echo(block, nl=False)
     if table_format == "autolev":
-        click.echo(f"\n Output is in the file {path}")
+        _echo(f"\n Output is in the file {path}")
 
 
 def _single(model, numeric, overrides, outputs, script, quiet, show_progress, strict):
@@ -79,7 +100,7 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
     inputs = resolve_inputs(model, api.check_overrides(model, overrides))
     _warn_missing(inputs.missing, strict)
     for constraint, residual in violated_constraints(model, inputs):
-        click.echo(f"warning: the configuration constraint {constraint} = 0 is {residual:g} "
+        _echo(f"warning: the configuration constraint {constraint} = 0 is {residual:g} "
                    "at the start; the run keeps that error", err=True)
     with LazyBar(100, "simulating", enabled=show_progress) as bar:
         written = api.run_and_save(model, inputs, numeric, outputs, script=script.name,
@@ -87,7 +108,7 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
     _warn_not_finite(written.not_finite)
     note = api.code_note(model, written.files[0])
     if note and not quiet:
-        click.echo(note, err=True)
+        _echo(note, err=True)
     if not quiet:
         _echo_table(written.files[0], outputs.format)
     return written.files, written.rows
@@ -97,7 +118,7 @@ def _warn_not_finite(columns: dict) -> None:
     """One warning per column holding NaN or infinity, with the time it first did."""
     for name, t in columns.items():
         when = f" from t = {t:g}" if t is not None else ""
-        click.echo(f"warning: the column {name} is NaN or infinite{when} (the equations left "
+        _echo(f"warning: the column {name} is NaN or infinite{when} (the equations left "
                    "their domain or overflowed)", err=True)
 
 
@@ -110,12 +131,22 @@ def _sweep(model, overrides, sweeps, jobs, outputs, script, quiet, show_progress
     planned = sweep.trials(model, sweeps, overrides)
     inputs = resolve_inputs(model, api.check_overrides(model, planned[0].overrides))
     _warn_missing(inputs.missing, strict)
-    with LazyBar(len(planned), "trials", enabled=show_progress) as bar:
-        done = sweep.run_trials(model, planned, outputs, script.name, jobs, bar.update)
+    try:
+        with LazyBar(len(planned), "trials", enabled=show_progress) as bar:
+            done = sweep.run_trials(model, planned, outputs, script.name, jobs, bar.update)
+    except sweep.SweepFailed as failure:  # still list the tables the finished trials wrote
+        _summaries(model, failure.done, quiet)
+        raise
+    _summaries(model, done, quiet)
+    return [f for d in done for f in d.files], sum(d.rows for d in done)
+
+
+def _summaries(model, done: list, quiet: bool) -> None:
+    from . import sweep
+
     if not quiet:
         for finished in done:
-            click.echo(sweep.summary(model, finished))
-    return [f for d in done for f in d.files], sum(d.rows for d in done)
+            _echo(sweep.summary(model, finished))
 
 
 def _transcript(model, script, outdir, show: bool) -> None:
@@ -125,7 +156,7 @@ def _transcript(model, script, outdir, show: bool) -> None:
     outdir.mkdir(parents=True, exist_ok=True)
     path = api.write_transcript(model, script, outdir)
     if show:
-        click.echo(path.read_text(encoding="utf-8"), nl=False)
+        _echo(path.read_text(encoding="utf-8"), nl=False)
 
 
 def _emit(model, overrides, sweeps, kind, outdir) -> None:
@@ -137,7 +168,7 @@ def _emit(model, overrides, sweeps, kind, outdir) -> None:
     if sweeps:
         raise UsageError("--emit writes one program; run it once per trial instead of --sweep")
     _warn_missing(resolve_inputs(model, api.check_overrides(model, overrides)).missing)
-    click.echo(f"wrote {api.write_program(model, kind, overrides, outdir)}")
+    _echo(f"wrote {api.write_program(model, kind, overrides, outdir)}")
 
 
 def _warn_missing(names, strict: bool = False) -> None:
@@ -149,7 +180,7 @@ def _warn_missing(names, strict: bool = False) -> None:
                          f"{names[0]} = ... or --set {names[0]}=...; without --strict "
                          "it would be 0.0)")
     for name in names:
-        click.echo(f"warning: {name} has no INPUT value and is 0.0 "
+        _echo(f"warning: {name} has no INPUT value and is 0.0 "
                    f"(give it with INPUT {name} = ... or --set {name}=...)", err=True)
 
 
@@ -207,20 +238,22 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
     if not debug:
         warnings.simplefilter("ignore")  # NumPy's overflow chatter is not a message
     text = None
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _stop) if main_thread else None
     try:
         from . import api, cache
 
         started = time.perf_counter()
         text = api.read_script(script)
         if api.is_blank(text):
-            click.echo(f"{script}: the script is empty; there is nothing to run", err=True)
+            _echo(f"{script}: the script is empty; there is nothing to run", err=True)
             return
         model, numeric = cache.load(text, str(script), use_cache=not no_cache)
         for note in model.notes:
-            click.echo(f"warning: {note}", err=True)
+            _echo(f"warning: {note}", err=True)
         if not model.has_dynamics and model.algebraic is None and emit is None:
             _transcript(model, script, outdir, show_transcript)
-            click.echo(f"{script}: evaluated; it has no KANE() equations to simulate", err=True)
+            _echo(f"{script}: evaluated; it has no KANE() equations to simulate", err=True)
             return
         if tfinal is not None:
             overrides = {**overrides, "TFINAL": tfinal}
@@ -243,15 +276,23 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
             files, rows = _single(model, numeric, overrides, outputs, script, quiet,
                                   show_progress, strict)
         if not quiet:
-            click.echo(f"alrun: {rows} rows, {_files_note(files)}; derived in "
-                       f"{derived - started:.1f} s, ran in {time.perf_counter() - derived:.1f} s",
-                       err=True)
+            _echo(f"alrun: {rows} rows, {_files_note(files)}; derived in "
+                  f"{derived - started:.1f} s, ran in {time.perf_counter() - derived:.1f} s",
+                  err=True)
     except Exception as error:  # every failure is one message, never a traceback
         if debug:
             raise
         error = _as_alrun_error(error)
-        click.echo(format_error(error, text, script), err=True)
+        _echo(format_error(error, text, script), err=True)
         sys.exit(exit_code(error))
+    except (KeyboardInterrupt, Stopped) as stop:  # the shell's codes: 128 + SIGINT or SIGTERM
+        interrupted = isinstance(stop, KeyboardInterrupt)
+        _echo(f"alrun: {'interrupted' if interrupted else 'stopped by SIGTERM'}; no output "
+              "file was left half-written", err=True)
+        sys.exit(128 + (signal.SIGINT if interrupted else signal.SIGTERM))
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
 
 
 def _as_alrun_error(error: Exception):

@@ -18,17 +18,20 @@ import dataclasses
 import itertools
 import multiprocessing
 import os
+import signal
 import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 
-from .api import Outputs, check_overrides, save
+from .api import Outputs, check_overrides, run_and_save
 from .backends.numeric import Numeric, compile_model
-from .backends.simulate import resolve_inputs, run
+from .backends.simulate import resolve_inputs
 from .errors import AlrunError
 from .model import TIME, Model
+from .outputs.table import remove_pending
 
 
 @dataclass(frozen=True)
@@ -88,25 +91,67 @@ class _Worker:
         start = time.perf_counter()
         try:
             inputs = resolve_inputs(self.model, check_overrides(self.model, trial.overrides))
-            result = run(self.model, inputs, self.numeric)
             changes = {**trial.overrides, **trial.values}
-            files = save(self.model, result, self.outputs, trial.stem, self.script, changes)
+            written = run_and_save(self.model, inputs, self.numeric, self.outputs, trial.stem,
+                                   self.script, changes)
         except AlrunError as error:
             raise type(error)(f"trial {trial.describe()}: {error.message}", error.loc) from None
-        last = dict(zip(result.names, result.rows[-1].tolist()))
-        return Done(trial, files, len(result.rows), last, time.perf_counter() - start)
+        return Done(trial, written.files, written.rows, written.last, time.perf_counter() - start)
 
 
 _worker: _Worker | None = None  # the worker of this process, in a pool
+_slots = None  # the pool's table of (worker pid, running trial's index or -1) pairs
+_slot = -1  # this worker's pair in it
 
 
-def _start(*args) -> None:
-    global _worker
+class SweepFailed(AlrunError):
+    """A trial failed or its process died; ``done`` holds the trials that finished (their
+    files were written), so that the caller can still list them."""
+
+    def __init__(self, message: str, loc=None, done: list | None = None):
+        super().__init__(message, loc)
+        self.done = done or []
+
+
+def _start(slots, *args) -> None:
+    """A worker's set-up: die with the parent, leave Ctrl-C to it, claim a slot."""
+    global _worker, _slots, _slot
+    _die_with_parent()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the sweep
+    signal.signal(signal.SIGTERM, _stopped)
+    _slots = slots
+    with slots.get_lock():
+        _slot = next(i for i in range(0, len(slots), 2) if slots[i] == 0)
+        slots[_slot], slots[_slot + 1] = os.getpid(), -1
     _worker = _Worker(*args)
 
 
-def _call(trial: Trial) -> Done:
-    return _worker(trial)
+def _stopped(signum, frame) -> None:
+    """SIGTERM (the parent stopping the pool): free the slot, so that the trial it ran is
+    not blamed for dying, remove the table being written, then die of the signal."""
+    _slots[_slot + 1] = -1
+    remove_pending()
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    os.kill(os.getpid(), signal.SIGTERM)
+
+
+def _die_with_parent() -> None:
+    """Linux: have the kernel send SIGTERM to this worker when its parent dies (even by
+    SIGKILL), so that no orphan goes on writing tables."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        PR_SET_PDEATHSIG = 1
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() == 1:  # the parent died before the request was made
+            os._exit(1)
+
+
+def _call(index: int, trial: Trial) -> Done:
+    _slots[_slot + 1] = index
+    done = _worker(trial)
+    _slots[_slot + 1] = -1
+    return done
 
 
 def default_jobs() -> int:
@@ -128,34 +173,72 @@ def run_trials(model: Model, planned: list, outputs: Outputs | None = None, scri
     """Run ``planned`` trials on up to ``jobs`` processes; the ``Done`` list, in order.
 
     ``finished(count)`` is called as trials finish (for a progress bar).  The first
-    failing trial stops the rest and its error is raised, naming the trial.
+    failing trial stops the rest: the trials still queued are cancelled, those running
+    finish, and ``SweepFailed`` names the trial and carries every finished one.
     """
-    jobs = min(jobs or default_jobs(), len(planned))
     outputs = outputs or Outputs()
+    jobs = min(jobs or default_jobs(), len(planned))
     model = dataclasses.replace(model, workspace=None)  # the workers need only the equations
     if jobs <= 1:
-        worker = _Worker(model, None, outputs, script)
-        results = []
-        for trial in planned:
-            results.append(worker(trial))
-            if finished:
-                finished(len(results))
-        return results
+        return _serial(_Worker(model, None, outputs, script), planned, finished)
     context = _context()
     numeric = compile_model(model) if context.get_start_method() == "fork" else None
+    slots = context.Array("q", 2 * jobs)
     results = {}
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_start,
-                             initargs=(model, numeric, outputs, script)) as pool:
-        futures = {pool.submit(_call, trial): index for index, trial in enumerate(planned)}
+                             initargs=(slots, model, numeric, outputs, script)) as pool:
+        futures = {pool.submit(_call, index, trial): index
+                   for index, trial in enumerate(planned)}
         try:
             for future in as_completed(futures):
                 results[futures[future]] = future.result()
                 if finished:
                     finished(len(results))
-        except BaseException:
+        except (AlrunError, BrokenProcessPool) as error:
+            pool.shutdown(cancel_futures=True)  # the running trials finish
+            done = [f.result() for f in futures if f.done() and not f.cancelled()
+                    and f.exception() is None]
+            raise SweepFailed(_failure(error, slots, planned), getattr(error, "loc", None),
+                              sorted(done, key=lambda d: planned.index(d.trial))) from None
+        except BaseException:  # Ctrl-C or SIGTERM: stop the workers now
+            _stop_workers(slots)
             pool.shutdown(cancel_futures=True)
             raise
     return [results[index] for index in range(len(planned))]
+
+
+def _serial(worker: _Worker, planned: list, finished) -> list:
+    results = []
+    for trial in planned:
+        try:
+            results.append(worker(trial))
+        except AlrunError as error:
+            raise SweepFailed(error.message, error.loc, results) from None
+        if finished:
+            finished(len(results))
+    return results
+
+
+def _failure(error: Exception, slots, planned: list) -> str:
+    """The message for a failed trial, or for a worker that died (killed, out of memory)
+    naming the trial it was running."""
+    if isinstance(error, AlrunError):
+        return error.message
+    running = [planned[slots[i + 1]].describe() for i in range(0, len(slots), 2)
+               if slots[i] and slots[i + 1] >= 0]
+    which = f"trial {' and '.join(running)}" if running else "a trial"
+    return (f"{which}: its worker process died (killed by a signal or out of memory); "
+            "the trials still queued were not run")
+
+
+def _stop_workers(slots) -> None:
+    """SIGTERM to every worker of the pool (each frees its slot and dies)."""
+    for i in range(0, len(slots), 2):
+        if slots[i]:
+            try:
+                os.kill(slots[i], signal.SIGTERM)
+            except ProcessLookupError:
+                pass
 
 
 def summary(model: Model, done: Done) -> str:

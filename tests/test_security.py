@@ -390,3 +390,33 @@ def test_an_imaginary_unit_in_a_force_is_the_scripts_error(tmp_path):
     assert result.exit_code == 1, result.output
     assert "it holds the imaginary unit (a name declared IMAGINARY)" in result.stderr
     assert files(out) == []
+
+
+# ------------------------------------------------- item 4, 5, 8: messages
+def test_after_a_failing_trial_the_finished_trials_tables_are_listed(tmp_path):
+    """k = 1 fails at t = 0.5, k = 0 runs to the end beside it: its table was written but
+    not listed."""
+    script, out = tmp_path / "case.al", tmp_path / "out"
+    script.write_text(WITH_K)
+    result = CliRunner().invoke(main, [str(script), "--outdir", str(out), "--sweep", "k=1,0",
+                                       "--jobs", "2"])
+    assert result.exit_code == 1
+    assert "trial k=1: numerical integration failed" in result.stderr
+    assert files(out) == ["case.all", "case_k0.1"]
+    assert result.stdout.startswith(f"k=0: 11 rows -> {out / 'case_k0.1'}; at t = 1: ")
+
+
+def test_terminal_escapes_from_comments_and_names_are_not_printed_raw(tmp_path):
+    text = "% \x1b]0;owned\x07\x1b[2J a comment\nx = 1\n"
+    result, _ = run(tmp_path, text, "--transcript", name="e\x1b[31m.al")
+    assert result.exit_code == 0, result.output
+    assert "\x1b" not in result.output and "\x07" not in result.output
+    assert "(1) % \\x1b]0;owned\\x07\\x1b[2J a comment" in result.stdout
+    assert "e\\x1b[31m.al: evaluated" in result.stderr
+
+
+def test_a_dollar_in_a_script_name_is_not_mathtext_in_plot_titles(tmp_path):
+    pytest.importorskip("matplotlib")
+    result, out = run(tmp_path, WITH_K, "--set", "TFINAL=0.1", "--plot", name="c$\\frac{$.al")
+    assert result.exit_code == 0, result.output
+    assert "c$\\frac{$_coordinates.png" in files(out)

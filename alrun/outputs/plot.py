@@ -50,7 +50,7 @@ def title(script: str, group: str, changes: dict | None = None) -> str:
     changed = ", ".join(f"{name}={value if isinstance(value, str) else format(value, 'g')}"
                         for name, value in (changes or {}).items())
     text = f"{script}: {group}" + (f" ({changed})" if changed else "")
-    return "\n".join(textwrap.wrap(text, TITLE_WIDTH))
+    return "\n".join(textwrap.wrap(text, TITLE_WIDTH)).replace("$", r"\$")  # not mathtext
 
 
 def groups(model: Model) -> dict:

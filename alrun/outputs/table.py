@@ -65,6 +65,7 @@ def atomic(path: Path, binary: bool = False) -> Iterator:
                                              suffix=".tmp")
     except OSError as error:
         raise _naming(error, path) from None
+    PENDING.add(temporary)
     try:
         with (os.fdopen(handle, "wb") if binary else
               os.fdopen(handle, "w", encoding="utf-8", newline="\n")) as stream:
@@ -76,6 +77,19 @@ def atomic(path: Path, binary: bool = False) -> Iterator:
         if isinstance(error, OSError):
             raise _naming(error, path) from None
         raise
+    finally:
+        PENDING.discard(temporary)
+
+
+#: The temporaries this process is writing, for ``remove_pending``.
+PENDING: set = set()
+
+
+def remove_pending() -> None:
+    """Remove the temporaries being written: for a process about to die of a signal that
+    it cannot turn into an exception (a sweep's worker stopped by its pool)."""
+    for temporary in list(PENDING):
+        Path(temporary).unlink(missing_ok=True)
 
 
 def write_atomic(path: Path, text: str | bytes) -> None:
