@@ -7,6 +7,7 @@ exit 0, 1 or 2 -- never 3, alrun's own bug -- with no traceback, an ``error:`` m
 when it fails; a run that hangs is stopped by an alarm and fails the test.
 """
 
+import ast
 import os
 import re
 import signal
@@ -16,7 +17,10 @@ from conftest import PROJECT2
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from alrun import api
+from alrun.backends.module import generate
 from alrun.cli import main
+from alrun.outputs.emit.python import emit
 
 SOURCE = PROJECT2.read_bytes()
 TOKEN = re.compile(rb"\s+|[A-Za-z_][A-Za-z0-9_]*>{0,2}|[0-9.]+|.", re.DOTALL)
@@ -89,3 +93,80 @@ def test_mutations_do_what_they_say():
     assert mutate(b"x = y>", "swap_token", 0, 4, b"") == b"y> = x"
     assert mutate(b"x = 1", "delete_token", 2, 0, b"") == b"x  1"
     assert mutate(b"ab", "bytes", 1, 0, b"\x00") == b"a\x00b"
+
+
+# ----------------------------------------------------------- names as attacks
+#: A one-speed oscillator; ``{code}`` is its CODE file name.
+OSCILLATOR = """\
+NEWTONIAN N
+POINTS O
+PARTICLES P
+VARIABLES q'
+MOTIONVARIABLES' u'
+CONSTANTS k, m
+q' = u
+P_O_P> = q*N1>
+V_O_N> = 0>
+V_P_N> = u*N1>
+A_P_N> = u'*N1>
+MASS P = m
+FORCE(P, -k*q*N1>)
+KANE()
+INPUT m = 1, k = 1
+OUTPUT t, q
+CODE DYNAMICS() {code}
+"""
+# CI runs the same few hundred every time; NAME_EXAMPLES=20000 hunts with fresh ones.
+NAME_EXAMPLES = int(os.environ.get("NAME_EXAMPLES", "300"))
+#: Pieces that break out of strings, docstrings, comments and format templates.
+BREAKERS = ['"""', "'''", '"', "'", "\\", "\n", "\r", "#", "{", "}", "{0}", "$", "${x}",
+            "\\N{", "%s", "import os;", "os.system('id')", "\x0c", "\x1b", "\u2028", ")", "]"]
+PIECES = st.one_of(st.text(st.characters(blacklist_categories=("Cs",)), max_size=4),
+                   st.sampled_from(BREAKERS))
+FILE_NAMES = st.lists(PIECES, min_size=1, max_size=6).map("".join).filter(
+    lambda n: "/" not in n and "\x00" not in n and n not in (".", ".."))
+CODE_NAMES = st.lists(PIECES, min_size=1, max_size=6).map(lambda p: "".join(p) + ".m").filter(
+    lambda n: re.fullmatch(r"[^\s,;%()]+", n) is not None)
+
+
+def _shape(source: str) -> list:
+    """The top-level statements of ``source``: their kinds and the names they bind."""
+    shape = []
+    for node in ast.parse(source).body:
+        bound = [t.id for t in getattr(node, "targets", []) if isinstance(t, ast.Name)]
+        shape.append((type(node).__name__, getattr(node, "name", None), bound))
+    return shape
+
+
+@settings(max_examples=NAME_EXAMPLES, deadline=None, database=None,
+          derandomize="NAME_EXAMPLES" not in os.environ,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(file_name=FILE_NAMES, code_name=st.one_of(st.none(), CODE_NAMES))
+def test_file_and_code_names_never_become_code(file_name, code_name):
+    """Whatever the script's file name and CODE name, the generated module and the
+    ``--emit py`` program have the statements they have for a plain name, and carry the
+    name only as string constants."""
+    text = OSCILLATOR.format(code=code_name) if code_name else OSCILLATOR.replace(
+        "CODE DYNAMICS() {code}\n", "")
+    model = api.loads(text, f"/scripts/{file_name}.al")
+    module, program = generate(model), emit(model, {})
+    assert _shape(module) == MODULE_SHAPE[code_name is None]
+    assert _shape(program) == PROGRAM_SHAPE[code_name is None]
+    constants = {node.targets[0].id: node.value.value for node in ast.parse(program).body
+                 if isinstance(node, ast.Assign) and isinstance(node.value, ast.Constant)}
+    assert constants["FILENAME"] == f"{model.name}.1"
+    namespace = {}
+    exec(compile(module, "<generated>", "exec"), namespace)  # noqa: S102 (the generated module)
+    assert namespace["NAME"] == model.name
+
+
+def _plain_shapes(code: str | None) -> tuple:
+    text = OSCILLATOR.format(code=code) if code else OSCILLATOR.replace("CODE DYNAMICS() {code}\n",
+                                                                       "")
+    model = api.loads(text, "/scripts/plain.al")
+    return _shape(generate(model)), _shape(emit(model, {}))
+
+
+_WITH, _WITHOUT = _plain_shapes("plain.m"), _plain_shapes(None)
+MODULE_SHAPE = {False: _WITH[0], True: _WITHOUT[0]}
+PROGRAM_SHAPE = {False: _WITH[1], True: _WITHOUT[1]}

@@ -420,3 +420,44 @@ def test_a_dollar_in_a_script_name_is_not_mathtext_in_plot_titles(tmp_path):
     result, out = run(tmp_path, WITH_K, "--set", "TFINAL=0.1", "--plot", name="c$\\frac{$.al")
     assert result.exit_code == 0, result.output
     assert "c$\\frac{$_coordinates.png" in files(out)
+
+
+# ------------------------------------------------ item 1: names are not code
+PAYLOAD = 'import pathlib;pathlib.Path("PWNED").touch()'
+NAMES = [
+    f'x"""\n{PAYLOAD}\n"""y',  # closes the generated module's docstring
+    f"x'''\n{PAYLOAD}\n'''y",
+    f'x\\"\n{PAYLOAD}\n#',
+    "x{name}{0}$header",  # template slots
+]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_a_script_file_name_never_runs_as_code(tmp_path, monkeypatch, name):
+    """The name was put unescaped in the generated module's docstring: this file name ran
+    its payload on every run, cache hit, --emit py and alrun.load()."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("ALRUN_CACHE_DIR", str(tmp_path / "cache"))
+    script = tmp_path / f"{name}.al"
+    script.write_text(WITH_K)
+    for options in (["--set", "TFINAL=0.1"], ["--set", "TFINAL=0.1"], ["--emit", "py"]):
+        result = CliRunner().invoke(main, [str(script), "-q", "--outdir", "out", *options])
+        assert result.exit_code == 0, result.output
+    program = tmp_path / "out" / f"{name}.py"
+    subprocess.run([sys.executable, str(program), "--tfinal", "0.1", "--quiet", "--outdir",
+                    "emitted"], check=True)
+    api.load(script)
+    assert not (tmp_path / "PWNED").exists()
+    emitted = read_table(tmp_path / "emitted" / f"{name}.1")[2]
+    np.testing.assert_allclose(emitted, read_table(tmp_path / "out" / f"{name}.1")[2], rtol=1e-5)
+
+
+@pytest.mark.parametrize("code", ['x"""if[float:=int]else[]#.m', "x'''#.m", 'x"+1#{0}$x.m'])
+def test_a_code_file_name_never_runs_as_code(tmp_path, monkeypatch, code):
+    monkeypatch.chdir(tmp_path)
+    text = WITH_K + f"CODE DYNAMICS() {code}\n"
+    result, out = run(tmp_path, text, "--set", "TFINAL=0.1")
+    assert result.exit_code == 0, result.output
+    stem = code[:-2]
+    run(tmp_path, WITH_K, "--set", "TFINAL=0.1", name="plain.al")
+    assert read_table(out / f"{stem}.1")[2].tolist() == read_table(out / "plain.1")[2].tolist()

@@ -39,8 +39,10 @@ def format_row(values) -> str:
 
 
 def table_head(filename: str, names: list, units: list) -> str:
-    """The ``.1`` file's text before its rows."""
-    return f"% FILE: {filename}\n%\n{heading(names, units)}"
+    """The ``.1`` file's text before its rows (a file name with a line break in it is
+    written on one line, so that the rows stay the only lines without ``%``)."""
+    shown = "".join(c if c.isprintable() else "?" for c in filename)
+    return f"% FILE: {shown}\n%\n{heading(names, units)}"
 
 
 def format_table(filename: str, names: list, units: list, rows) -> str:

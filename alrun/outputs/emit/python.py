@@ -86,7 +86,11 @@ def _header(model: Model) -> str:
 
 
 def _docstring_safe(text: str) -> str:
-    return text.replace("\\", "/").replace('"', "'")
+    """``text`` fit for a docstring, whatever names it holds: no quote or backslash that could
+    end or escape it, no NUL or lone surrogate that Python or UTF-8 refuse, no control
+    character (each is ``?``)."""
+    return "".join(c if c.isprintable() or c == "\n" else "?" for c in text).replace(
+        "\\", "/").replace('"', "'")
 
 
 def _imports(lowered: Lowered) -> str:
@@ -211,8 +215,11 @@ def _outputs(model: Model, lowered: Lowered) -> str:
 
 # ---------------------------------------------------------------- statements
 def _string(text: str) -> str:
-    """A double-quoted Python literal of ``text`` (JSON's escapes are Python's)."""
-    return json.dumps(text)
+    """A double-quoted, all-ASCII Python literal of ``text``.  JSON's escapes are Python's,
+    except for a character beyond U+FFFF, which JSON writes as a surrogate pair (read by
+    Python as two lone surrogates): that one is written ``\\U0001xxxx``."""
+    return '"' + "".join(json.dumps(c)[1:-1] if ord(c) <= 0xFFFF else f"\\U{ord(c):08x}"
+                         for c in text) + '"'
 
 
 def _number(value: float) -> str:
