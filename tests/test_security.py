@@ -10,9 +10,11 @@ import errno
 import math
 import os
 import pickle
+import re
 import stat
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,7 +22,7 @@ from click.testing import CliRunner
 from conftest import PROJECT2
 from test_errors import WITH_K, assert_clean_failure, files, run
 
-from alrun import api, cache
+from alrun import api, cache, limits
 from alrun.cli import main
 from alrun.outputs.table import read_table
 
@@ -461,3 +463,25 @@ def test_a_code_file_name_never_runs_as_code(tmp_path, monkeypatch, code):
     stem = code[:-2]
     run(tmp_path, WITH_K, "--set", "TFINAL=0.1", name="plain.al")
     assert read_table(out / f"{stem}.1")[2].tolist() == read_table(out / "plain.1")[2].tolist()
+
+
+# ----------------------------------------------------------- docs/security.md
+DOCUMENTED = {  # limits.py's name -> (the row of docs/security.md's table, its spelling)
+    "MAX_DIGITS": ("Digits of a number literal", str),
+    "MAX_EXPONENT": ("Exponent of a number literal", str),
+    "MAX_FACTORIAL": ("Argument of FACTORIAL", str),
+    "MAX_NAMES": ("Names from one declaration (`C{3000,3000}`)", str),
+    "MAX_TAYLOR_ORDER": ("Order of TAYLOR", str),
+    "MAX_STEPS": ("Steps of INTEGSTP in a run", lambda v: f"10^{round(math.log10(v))}"),
+    "MIN_RELATIVE_STEP": ("INTEGSTP relative to the largest time",
+                          lambda v: f"1e{round(math.log10(v))}"),
+    "MAX_SCRIPT_BYTES": ("Script size", lambda v: f"{v // 2**20} MB"),
+}
+
+
+def test_the_documented_limits_are_the_codes():
+    text = (Path(__file__).resolve().parent.parent / "docs" / "security.md").read_text()
+    rows = dict(re.findall(r"^\| (.+?) \| (.+?) \|", text, re.MULTILINE))
+    for name, (row, spelled) in DOCUMENTED.items():
+        assert rows[row] == spelled(getattr(limits, name)), name
+    assert set(DOCUMENTED) == {n for n in vars(limits) if n.isupper()}
