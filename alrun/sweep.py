@@ -149,9 +149,10 @@ def _die_with_parent() -> None:
 
 def _call(index: int, trial: Trial) -> Done:
     _slots[_slot + 1] = index
-    done = _worker(trial)
-    _slots[_slot + 1] = -1
-    return done
+    try:
+        return _worker(trial)
+    finally:
+        _slots[_slot + 1] = -1
 
 
 def default_jobs() -> int:
@@ -196,10 +197,10 @@ def run_trials(model: Model, planned: list, outputs: Outputs | None = None, scri
                     finished(len(results))
         except (AlrunError, BrokenProcessPool) as error:
             pool.shutdown(cancel_futures=True)  # the running trials finish
-            done = [f.result() for f in futures if f.done() and not f.cancelled()
-                    and f.exception() is None]
+            done = [f.result() for f in sorted(futures, key=futures.get)
+                    if f.done() and not f.cancelled() and f.exception() is None]
             raise SweepFailed(_failure(error, slots, planned), getattr(error, "loc", None),
-                              sorted(done, key=lambda d: planned.index(d.trial))) from None
+                              done) from None
         except BaseException:  # Ctrl-C or SIGTERM: stop the workers now
             _stop_workers(slots)
             pool.shutdown(cancel_futures=True)
