@@ -80,14 +80,16 @@ def _temporaries(out) -> list:
     return sorted(p.name for p in out.glob(".*.tmp")) if out.exists() else []
 
 
-def test_sigterm_to_a_sweep_stops_every_worker(tmp_path):
+@pytest.mark.parametrize("sent, words", [(signal.SIGTERM, "stopped by SIGTERM"),
+                                         (signal.SIGINT, "interrupted")])
+def test_a_signal_to_a_sweep_stops_every_worker(tmp_path, sent, words):
     """The workers were orphaned: they went on writing tables, then hung."""
     process, out = _start(tmp_path, "--sweep", "m=1,2,3,4", "--jobs", "2")
     workers = _wait_for(lambda: len(_temporaries(out)) == 2 and _children(process.pid))
-    process.send_signal(signal.SIGTERM)
+    process.send_signal(sent)
     _, stderr = process.communicate(timeout=60)
-    assert process.returncode == 128 + signal.SIGTERM
-    assert stderr.endswith("alrun: stopped by SIGTERM; no output file was left half-written\n")
+    assert process.returncode == 128 + sent
+    assert stderr.endswith(f"alrun: {words}; no output file was left half-written\n")
     _wait_for(lambda: not any(_alive(pid) for pid in workers), 10)
     assert _temporaries(out) == [] and sorted(p.name for p in out.iterdir()) == ["case.all"]
 
