@@ -162,12 +162,14 @@ def _transcript(model, script, outdir, show: bool) -> None:
 def _emit(model, overrides, sweeps, kind, outdir) -> None:
     """--emit: write the program, whose defaults are the overrides; no simulation."""
     from . import api
-    from .backends.simulate import resolve_inputs
+    from .backends.simulate import check_settings, resolve_inputs
     from .errors import UsageError
 
     if sweeps:
         raise UsageError("--emit writes one program; run it once per trial instead of --sweep")
-    _warn_missing(resolve_inputs(model, api.check_overrides(model, overrides)).missing)
+    inputs = resolve_inputs(model, api.check_overrides(model, overrides))
+    check_settings(inputs.settings)  # defaults with which the program would never end
+    _warn_missing(inputs.missing)
     _echo(f"wrote {api.write_program(model, kind, overrides, outdir)}")
 
 

@@ -485,3 +485,10 @@ def test_the_documented_limits_are_the_codes():
     for name, (row, spelled) in DOCUMENTED.items():
         assert rows[row] == spelled(getattr(limits, name)), name
     assert set(DOCUMENTED) == {n for n in vars(limits) if n.isupper()}
+
+
+def test_an_emitted_program_gets_no_defaults_that_never_end(tmp_path):
+    result, out = run(tmp_path, WITH_K, "--emit", "py", "--set", "TINITIAL=5")
+    assert result.exit_code == 1
+    assert "TFINAL = 1 is before TINITIAL = 5" in result.stderr
+    assert files(out) == []
