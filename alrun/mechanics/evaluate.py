@@ -459,11 +459,11 @@ class Evaluator:
             if "scalar" in kinds or kinds == ("matrix", "matrix"):
                 return left * right if kinds[1] != "scalar" or kinds[0] == "scalar" else right * left
         elif node.op == "/" and kinds[1] == "scalar":
-            if right.is_zero:
+            if right == 0:  # (structural: an assumptions query on a large divisor is slow)
                 raise AlrunError("division by zero", node.right.loc)
             return left / right
         elif node.op == "^" and kinds[1] == "scalar" and kinds[0] in ("scalar", "matrix"):
-            if kinds[0] == "scalar" and left.is_zero and right.is_extended_negative:
+            if kinds[0] == "scalar" and left == 0 and right.is_Number and right < 0:
                 raise AlrunError("division by zero (0 to a negative power)", node.loc)
             functions.check_power(left, right, node.loc)
             return left**right
