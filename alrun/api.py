@@ -12,42 +12,73 @@ command line does::
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from .backends.simulate import Inputs, Run, input_key, resolve_inputs, run
 from .errors import AlrunError, UsageError
 from .language.diagnostics import did_you_mean, evaluation_guard
+from .limits import MAX_SCRIPT_BYTES
 from .model import Model
-from .outputs.table import write_atomic
+from .outputs.table import atomic, write_atomic
 
 
 def read_script(path) -> str:
     """The text of a script, or a plain-words error about the file (exit code 2).
 
-    UTF-8 (with or without a byte-order mark) or, for old DOS-era scripts, Latin-1;
-    a trailing DOS end-of-file mark is dropped.  NUL bytes or mostly control bytes
-    mean the file is not a script at all.
+    Only a regular file is read (a FIFO or a device such as ``/dev/zero`` would block or
+    never end), of at most ``MAX_SCRIPT_BYTES``.  UTF-8 (with or without a byte-order
+    mark) or, for old DOS-era scripts, Latin-1; a trailing DOS end-of-file mark is dropped;
+    line ends are DOS's, Unix's or old Mac files' lone CR, all read as ``\\n``.  NUL
+    bytes or mostly control bytes mean the file is not a script at all.
     """
-    path = Path(path)
-    if path.is_dir():
-        raise UsageError("is a folder, not an Autolev script", file=str(path))
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise UsageError("no such file", file=str(path)) from None
-    except OSError as error:
-        raise UsageError(f"cannot read it ({error.strerror or error})", file=str(path)) from None
+    data = _read_regular(Path(path), MAX_SCRIPT_BYTES)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
         text = data.decode("latin-1")
-    text = text.rstrip("\x1a")
-    control = sum(1 for c in text if not c.isprintable() and c not in "\t\n\r\f")
+    text = unix_lines(text.rstrip("\x1a"))
+    control = sum(1 for c in text if not c.isprintable() and c not in "\t\n\f")
     if "\x00" in text or control > max(8, len(text) // 20):
         raise UsageError("is not a text file (it holds binary bytes)", file=str(path))
     return text
+
+
+def unix_lines(text: str) -> str:
+    """DOS's CR LF and old Mac files' lone CR as ``\\n`` (a CR-only script read as one line)."""
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def _read_regular(path: Path, limit: int) -> bytes:
+    """The bytes of the regular file ``path`` (opened without blocking, so a FIFO cannot
+    hang alrun), refusing anything else or more than ``limit`` bytes."""
+    try:
+        handle = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except FileNotFoundError:
+        raise UsageError("no such file", file=str(path)) from None
+    except OSError as error:
+        raise UsageError(f"cannot read it ({error.strerror or error})", file=str(path)) from None
+    mode = os.fstat(handle).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(handle)
+        raise UsageError("is a folder, not an Autolev script" if stat.S_ISDIR(mode) else
+                         "is not a regular file (a device, pipe or socket); give alrun a "
+                         "script file", file=str(path))
+    with os.fdopen(handle, "rb") as stream:
+        try:
+            data = stream.read(limit + 1)
+        except OSError as error:
+            raise UsageError(f"cannot read it ({error.strerror or error})",
+                             file=str(path)) from None
+    if len(data) > limit:
+        raise UsageError(f"is larger than alrun's limit for a script ({limit:,} bytes)",
+                         file=str(path))
+    return data
 
 
 def is_blank(text: str) -> bool:
@@ -61,6 +92,7 @@ def loads(text: str, path: str = "<script>") -> Model:
     from .mechanics.evaluate import Evaluator  # the parser and evaluator load only when needed:
     from .model import build_model  # a cached model (alrun/cache.py) skips them
 
+    text = unix_lines(text)
     script = parse(text, path)
     evaluator = Evaluator()
     with evaluation_guard(path, lambda: evaluator.line):
@@ -188,22 +220,30 @@ def write_table(model: Model, result: Run, outdir=".", format: str = "autolev",
     names the script that made it; ``warn(message)``, if given, hears of a table of
     another script being replaced (the SymPy scripts all say ``CODE ... some_filename.c``).
     """
-    from .outputs.formats import table_format, written_by
+    from .outputs.formats import table_format
 
     kind = table_format(format)
-    filename = f"{stem or model.name}{kind.suffix}"
-    path = Path(outdir) / filename
+    path, script = _table_path(model, outdir, kind.suffix, stem, warn)
+    try:
+        write_atomic(path, kind.write(path.name, result.names, result.units, result.rows,
+                                      script=script))
+    except OSError as error:
+        raise UsageError(f"cannot write it ({error.strerror or error})", file=str(path)) from None
+    return path
+
+
+def _table_path(model: Model, outdir, suffix: str, stem: str | None, warn) -> tuple:
+    """The table's path and the script it names; ``warn`` hears of a table of another
+    script that this one replaces."""
+    from .outputs.formats import written_by
+
+    path = Path(outdir) / f"{stem or model.name}{suffix}"
     script = script_path(model)
     previous = written_by(path) if warn and path.exists() else None
     if previous and script and previous != script:
         warn(f"{path} was written by {previous}; this run of {script} replaces it "
              "(give --outdir to keep both)")
-    try:
-        write_atomic(path, kind.write(filename, result.names, result.units, result.rows,
-                                      script=script))
-    except OSError as error:
-        raise UsageError(f"cannot write it ({error.strerror or error})", file=str(path)) from None
-    return path
+    return path, script
 
 
 def script_path(model: Model) -> str | None:
@@ -237,6 +277,67 @@ def save(model: Model, result: Run, outputs: Outputs = Outputs(), stem: str | No
         drawn = plot.figures(model, result, script, changes)
         files += plot.save(drawn, outputs.outdir, stem or model.name, outputs.plot_format)
     return files
+
+
+@dataclass
+class Written:
+    """What a run wrote: its files, its number of rows, its last row (name -> value) and the
+    columns that went NaN or infinite (name -> the time it first did)."""
+
+    files: list
+    rows: int
+    last: dict
+    not_finite: dict
+
+
+def run_and_save(model: Model, inputs: Inputs, numeric=None, outputs: Outputs = Outputs(),
+                 stem: str | None = None, script: str = "", changes: dict | None = None,
+                 progress=None, warn=None) -> Written:
+    """Run what the script asks for and write its outputs (``save``), as the CLI does.
+
+    Autolev and CSV tables are written row by row as the simulation computes them, so a
+    10^7-row run holds one row in memory, not 2 GB; the file appears, complete, only at
+    the end.  JSON (a column a line) and plots need every row: those runs collect them.
+    """
+    from .backends.simulate import rows
+    from .outputs.formats import table_format
+
+    kind = table_format(outputs.format)
+    names = [c.name for c in model.columns]
+    if model.algebraic is not None or outputs.plot or kind.row is None:
+        result = run_inputs(model, inputs, numeric, progress, dense=outputs.plot)
+        files = save(model, result, outputs, stem, script, changes, warn)
+        times = result.times if result.times is not None else [None] * len(result.rows)
+        return _tally(files, names, zip(times, result.rows))
+    Path(outputs.outdir).mkdir(parents=True, exist_ok=True)
+    path, named = _table_path(model, outputs.outdir, kind.suffix, stem, warn)
+    try:
+        with atomic(path) as stream:
+            stream.write(kind.head(path.name, names, [c.unit for c in model.columns], named))
+            written = _tally([path], names, _each(rows(model, inputs, numeric, progress),
+                                                  lambda row: stream.write(kind.row(row))))
+    except OSError as error:
+        raise UsageError(f"cannot write it ({error.strerror or error})", file=str(path)) from None
+    return written
+
+
+def _each(pairs, action):
+    """``pairs`` passed on, calling ``action(row)`` on each ``(t, row)`` first."""
+    for t, row in pairs:
+        action(row)
+        yield t, row
+
+
+def _tally(files: list, names: list, pairs) -> Written:
+    """Count the rows, keep the last, and note where each column first is not finite."""
+    count, last, not_finite = 0, None, {}
+    for t, row in pairs:
+        count, last = count + 1, row
+        if not np.isfinite(row).all():
+            for i in np.flatnonzero(~np.isfinite(row)):
+                not_finite.setdefault(names[i], t)
+    return Written(files, count, dict(zip(names, last.tolist())) if last is not None else {},
+                   not_finite)
 
 
 def _backend(kind: str):
@@ -289,5 +390,5 @@ def write_transcript(model: Model, script, outdir=".") -> Path:
 
 
 __all__ = ["Inputs", "Model", "Outputs", "Run", "code_note", "emit", "load", "loads",
-           "resolve_inputs", "run_inputs", "save", "simulate", "solve", "transcript",
+           "resolve_inputs", "run_and_save", "run_inputs", "save", "simulate", "solve", "transcript",
            "write_program", "write_table", "write_transcript"]

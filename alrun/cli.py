@@ -7,7 +7,12 @@ message on stderr, never a traceback; ``--debug`` shows it for bug reports.
 
 from __future__ import annotations
 
+import collections
+import itertools
+import re
+import signal
 import sys
+import threading
 import time
 import warnings
 from contextlib import contextmanager
@@ -17,6 +22,24 @@ from pathlib import Path
 import click
 
 from . import __version__
+
+#: Control characters other than tab and newline: a comment or a file name holding
+#: terminal escapes must not drive the user's terminal when alrun prints it.
+CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+
+
+def _echo(text: str, err: bool = False, nl: bool = True) -> None:
+    """``click.echo`` with control characters shown as ``\\x1b`` rather than sent raw."""
+    click.echo(CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}", text), err=err, nl=nl)
+
+
+class Stopped(BaseException):
+    """SIGTERM, raised where the program is, so that unfinished output files are removed
+    (``table.atomic``) and a sweep stops its workers, as for Ctrl-C."""
+
+
+def _stop(signum, frame):
+    raise Stopped()
 
 
 def _parse_set(ctx, param, values):
@@ -80,38 +103,45 @@ def _parse_print(ctx, param, value):
 PRINTED_ROWS = 200
 
 
-def _echo_table(result, path, table_format: str, limit: int | None) -> None:
-    """The table on stdout: Autolev's rows and note, or the CSV/JSON file's text; a long
-    table shows its first and last ``limit`` rows (half and half) and where the rest are."""
-    count = len(result.rows)
-    cut = limit is not None and count > limit
-    if table_format != "autolev":
+def _echo_table(path, table_format: str, rows: int, limit: int | None) -> None:
+    """The table on stdout, read back from its file (a long run's rows are never all in
+    memory): Autolev's heading, rows and note, or the CSV/JSON file's text.  A table of
+    more than ``limit`` rows shows its first and last (half and half) and where the rest are."""
+    cut = limit is not None and rows > limit
+    with open(path, encoding="utf-8") as stream:
+        if table_format != "autolev":
+            if cut:
+                _echo(f"({rows} rows, not printed: they are in {path}; --print all "
+                      "prints them)")
+                return
+            while block := stream.read(2**20):
+                _echo(block, nl=False)
+            return
+        stream.readline()  # without the "% FILE: name" and "%" lines
+        stream.readline()
+        for line in stream:  # the heading, to its blank line
+            _echo(line, nl=False)
+            if not line.strip():
+                break
         if cut:
-            click.echo(f"({count} rows, not printed: they are in {path}; --print all "
-                       "prints them)")
+            head, tail = (limit + 1) // 2, limit // 2
+            _echo("".join(itertools.islice(stream, head)), nl=False)
+            _echo(f"% ... {rows - limit} more rows, all in {path} (--print all prints them)")
+            _echo("".join(collections.deque(stream, maxlen=tail)), nl=False)
         else:
-            click.echo(path.read_text(encoding="utf-8"), nl=False)
-        return
-    from .outputs.table import format_row, heading
-
-    rows = [format_row(r) for r in result.rows]
-    if cut:
-        head, tail = (limit + 1) // 2, limit // 2
-        gap = (f"% ... {count - limit} more rows, all in {path} "
-               "(--print all prints them)\n")
-        rows = [*rows[:head], gap, *rows[count - tail:]]
-    click.echo(heading(result.names, result.units), nl=False)
-    click.echo("".join(rows), nl=False)
-    click.echo(f"\n Output is in the file {path}")
+            while block := stream.read(2**20):
+                _echo(block, nl=False)
+    _echo(f"\n Output is in the file {path}")
 
 
 def _warn(message: str) -> None:
-    click.echo(f"warning: {message}", err=True)
+    _echo(f"warning: {message}", err=True)
 
 
 def _single(model, numeric, overrides, outputs, script, quiet, show_progress, strict,
             limit=PRINTED_ROWS):
-    """One run: warn about missing inputs, simulate (with a bar if long), write, echo."""
+    """One run: warn about missing inputs, simulate (with a bar if long) writing the table
+    as it goes, warn about columns that are not finite, echo."""
     from . import api
     from .backends.simulate import resolve_inputs, violated_constraints
     from .progress import LazyBar
@@ -119,17 +149,26 @@ def _single(model, numeric, overrides, outputs, script, quiet, show_progress, st
     inputs = resolve_inputs(model, api.check_overrides(model, overrides))
     _warn_missing(inputs.missing, strict)
     for constraint, residual in violated_constraints(model, inputs):
-        click.echo(f"warning: the configuration constraint {constraint} = 0 is {residual:g} "
+        _echo(f"warning: the configuration constraint {constraint} = 0 is {residual:g} "
                    "at the start; the run keeps that error", err=True)
     with LazyBar(100, "simulating", enabled=show_progress) as bar:
-        result = api.run_inputs(model, inputs, numeric, progress=bar.fraction, dense=outputs.plot)
-    files = api.save(model, result, outputs, script=script.name, changes=overrides, warn=_warn)
-    note = api.code_note(model, files[0])
+        written = api.run_and_save(model, inputs, numeric, outputs, script=script.name,
+                                   changes=overrides, progress=bar.fraction, warn=_warn)
+    _warn_not_finite(written.not_finite)
+    note = api.code_note(model, written.files[0])
     if note and not quiet:
-        click.echo(note, err=True)
+        _echo(note, err=True)
     if not quiet:
-        _echo_table(result, files[0], outputs.format, limit)
-    return files, len(result.rows)
+        _echo_table(written.files[0], outputs.format, written.rows, limit)
+    return written.files, written.rows
+
+
+def _warn_not_finite(columns: dict) -> None:
+    """One warning per column holding NaN or infinity, with the time it first did."""
+    for name, t in columns.items():
+        when = f" from t = {t:g}" if t is not None else ""
+        _echo(f"warning: the column {name} is NaN or infinite{when} (the equations left "
+                   "their domain or overflowed)", err=True)
 
 
 def _plan(model, overrides, study, strict) -> list:
@@ -166,14 +205,17 @@ def _sweep(model, planned, study, client, jobs, outputs, script, quiet, show_pro
     from . import design, sweep
     from .progress import LazyBar
 
-    with LazyBar(len(planned), "trials", enabled=show_progress) as bar:
-        done = sweep.run_trials(model, planned, outputs, script.name, jobs, bar.update,
-                                client=client, tables=not study.summary_only)
+    try:
+        with LazyBar(len(planned), "trials", enabled=show_progress) as bar:
+            done = sweep.run_trials(model, planned, outputs, script.name, jobs, bar.update,
+                                    client=client, tables=not study.summary_only)
+    except sweep.SweepFailed as failure:  # still list the tables the finished trials wrote
+        _summaries(model, failure.done, quiet or study.summary_only)
+        raise
     table = design.write_summary(model, done, outputs.outdir)
+    _summaries(model, done, quiet or study.summary_only)
     if not quiet:
-        for finished in [] if study.summary_only else done:
-            click.echo(sweep.summary(model, finished))
-        click.echo(f"{len(done)} trial{'s' * (len(done) != 1)} -> {table}")
+        _echo(f"{len(done)} trial{'s' * (len(done) != 1)} -> {table}")
     files = [f for d in done for f in d.files] + [table]
     if outputs.plot and not study.summary_only:
         from .outputs import plot
@@ -184,6 +226,14 @@ def _sweep(model, planned, study, client, jobs, outputs, script, quiet, show_pro
     return files, sum(d.rows for d in done)
 
 
+def _summaries(model, done: list, quiet: bool) -> None:
+    from . import sweep
+
+    if not quiet:
+        for finished in done:
+            _echo(sweep.summary(model, finished))
+
+
 def _transcript(model, script, outdir, show: bool):
     """Write ``<script>.all`` (every run does) and, with ``--transcript``, print it;
     returns its path."""
@@ -192,7 +242,7 @@ def _transcript(model, script, outdir, show: bool):
     outdir.mkdir(parents=True, exist_ok=True)
     path = api.write_transcript(model, script, outdir)
     if show:
-        click.echo(path.read_text(encoding="utf-8"), nl=False)
+        _echo(path.read_text(encoding="utf-8"), nl=False)
     return path
 
 
@@ -227,13 +277,15 @@ def _study(sweeps, sweep_file, summary_only, scheduler, jobs) -> _Study:
 def _emit(model, overrides, study, kind, outdir) -> None:
     """--emit: write the program, whose defaults are the overrides; no simulation."""
     from . import api
-    from .backends.simulate import resolve_inputs
+    from .backends.simulate import check_settings, resolve_inputs
     from .errors import UsageError
 
     if study.runs:
         raise UsageError("--emit writes one program; run it once per trial instead of --sweep")
-    _warn_missing(resolve_inputs(model, api.check_overrides(model, overrides)).missing)
-    click.echo(f"wrote {api.write_program(model, kind, overrides, outdir)}")
+    inputs = resolve_inputs(model, api.check_overrides(model, overrides))
+    check_settings(inputs.settings)  # defaults with which the program would never end
+    _warn_missing(inputs.missing)
+    _echo(f"wrote {api.write_program(model, kind, overrides, outdir)}")
 
 
 def _warn_missing(names, strict: bool = False) -> None:
@@ -245,7 +297,7 @@ def _warn_missing(names, strict: bool = False) -> None:
                          f"{names[0]} = ... or --set {names[0]}=...; without --strict "
                          "it would be 0.0)")
     for name in names:
-        click.echo(f"warning: {name} has no INPUT value and is 0.0 "
+        _echo(f"warning: {name} has no INPUT value and is 0.0 "
                    f"(give it with INPUT {name} = ... or --set {name}=...)", err=True)
 
 
@@ -321,21 +373,23 @@ def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, sche
     if not debug:
         warnings.simplefilter("ignore")  # NumPy's overflow chatter is not a message
     text = None
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _stop) if main_thread else None
     try:
         from . import api, cache
 
         started = time.perf_counter()
         text = api.read_script(script)
         if api.is_blank(text):
-            click.echo(f"{script}: the script is empty; there is nothing to run", err=True)
+            _echo(f"{script}: the script is empty; there is nothing to run", err=True)
             return
         model, numeric = cache.load(text, str(script), use_cache=not no_cache)
         model.path = str(script)  # a cached model may come from a copy elsewhere
         for note in model.notes:
-            click.echo(f"warning: {note}", err=True)
+            _echo(f"warning: {note}", err=True)
         if not model.has_dynamics and model.algebraic is None and emit is None:
             _transcript(model, script, outdir, show_transcript)
-            click.echo(f"{script}: evaluated; it has no KANE() equations to simulate", err=True)
+            _echo(f"{script}: evaluated; it has no KANE() equations to simulate", err=True)
             return
         if tfinal is not None:
             overrides = {**overrides, "TFINAL": tfinal}
@@ -364,15 +418,23 @@ def main(script, tfinal, overrides, sweeps, sweep_file, summary_only, jobs, sche
                                       show_progress, strict, printed)
             files.append(transcript)
         if not quiet:
-            click.echo(f"alrun: {rows} row{'s' * (rows != 1)}, {_files_note(files)}; derived in "
-                       f"{derived - started:.1f} s, ran in {time.perf_counter() - derived:.1f} s",
-                       err=True)
+            _echo(f"alrun: {rows} row{'s' * (rows != 1)}, {_files_note(files)}; derived in "
+                  f"{derived - started:.1f} s, ran in {time.perf_counter() - derived:.1f} s",
+                  err=True)
     except Exception as error:  # every failure is one message, never a traceback
         if debug:
             raise
         error = _as_alrun_error(error)
-        click.echo(format_error(error, text, script), err=True)
+        _echo(format_error(error, text, script), err=True)
         sys.exit(exit_code(error))
+    except (KeyboardInterrupt, Stopped) as stop:  # the shell's codes: 128 + SIGINT or SIGTERM
+        interrupted = isinstance(stop, KeyboardInterrupt)
+        _echo(f"alrun: {'interrupted' if interrupted else 'stopped by SIGTERM'}; no output "
+              "file was left half-written", err=True)
+        sys.exit(128 + (signal.SIGINT if interrupted else signal.SIGTERM))
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
 
 
 def _as_alrun_error(error: Exception):

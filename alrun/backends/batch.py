@@ -58,7 +58,7 @@ from .integrate import (
     SAFETY,
     C,
 )
-from .simulate import Inputs, Run, run
+from .simulate import Inputs, Run, check_settings, run
 
 #: The fewest trials worth integrating at once: below it, one by one is faster (project2:
 #: 16 trials at once cost as much as one by one, 64 at once half, 500 a seventh).
@@ -97,7 +97,7 @@ def simulate_many(model, many: list, bind: Callable, numeric) -> list:
     names, units = [c.name for c in model.columns], [c.unit for c in model.columns]
     for indices in groups.values():
         settings = many[indices[0]].settings
-        if not bind or len(indices) < BATCH_MIN or settings["integstp"] <= 0:
+        if not bind or len(indices) < BATCH_MIN or not _valid(settings):
             continue
         size = max(BATCH_MIN, CELLS_MAX // (_rows(settings) * len(names)))
         for start in range(0, len(indices), size):
@@ -106,6 +106,16 @@ def simulate_many(model, many: list, bind: Callable, numeric) -> list:
             for index, result in zip(part, runs):
                 results[index] = result
     return [result or _alone(model, inputs, numeric) for result, inputs in zip(results, many)]
+
+
+def _valid(settings: dict) -> bool:
+    """Settings a run accepts (``check_settings``); a group with others runs alone, so
+    that each of its trials gives the single run's error."""
+    try:
+        check_settings(settings)
+    except AlrunError:
+        return False
+    return True
 
 
 def _rows(settings: dict) -> int:

@@ -10,12 +10,14 @@ on plain floats (``integrate.py``; a test holds the two together).
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import AlrunError
+from ..limits import MAX_STEPS, MIN_RELATIVE_STEP
 from ..model import Model, degree_factor, settings
 from .integrate import StepTooSmall, integrate
 from .numeric import Numeric, compile_model
@@ -184,7 +186,7 @@ class Run:
 def run(model: Model, inputs: Inputs, numeric: Numeric | None = None,
         progress: Callable[[float], None] | None = None, dense: bool = False,
         times=None, functions: dict | None = None) -> Run:
-    """Integrate ``model`` from ``inputs`` with Autolev's driver loop.
+    """Integrate ``model`` from ``inputs`` with Autolev's driver loop; every row, in memory.
 
     ``progress``, if given, is called after every step with the fraction of the time
     span done (0 to 1), for a progress bar.  ``dense`` also keeps the outputs between
@@ -193,43 +195,64 @@ def run(model: Model, inputs: Inputs, numeric: Numeric | None = None,
     as PyDy's ``odeint`` grid does.  ``functions`` maps parameter indices to functions
     of time that replace those parameters' values (an input torque ``TB(t)``).
     """
-    if not model.has_dynamics:
-        raise AlrunError("the script has no equations of motion to simulate (no KANE())")
-    numeric = numeric or compile_model(model)
-    s = inputs.settings
-    h = s["integstp"]
-    if h <= 0:
-        raise AlrunError(f"INTEGSTP must be positive, not {h:g}")
-    if times is not None:
-        times = [float(t) for t in np.atleast_1d(np.asarray(times, dtype=float))]
-        if not times or any(b <= a for a, b in itertools.pairwise(times)):
-            raise AlrunError("times must be a non-empty, increasing sequence")
-    t0 = times[0] if times is not None else s["tinitial"]
-    derivative, outputs = _bound(numeric, inputs.parameters, functions or {})
-    y = inputs.state.tolist()
-    _check_finite(derivative, t0, y, inputs)
-    steps = [(t0, y, derivative(t0, y))] if dense else None
-    visit = (lambda t, y, f: steps.append((t, y, f))) if dense else None
+    driver = _Driver(model, inputs, numeric, functions, dense)
+    produced = list(driver.rows(times, progress))
+    result = Run([c.name for c in model.columns], [c.unit for c in model.columns],
+                 np.array([row for _, row in produced]), np.array([t for t, _ in produced]))
+    if dense:
+        result.curve = _curve(driver.steps, driver.outputs, driver.factors)
+    return result
 
-    def advance(t, y, t1):
+
+def rows(model: Model, inputs: Inputs, numeric: Numeric | None = None,
+         progress: Callable[[float], None] | None = None) -> Iterator[tuple[float, np.ndarray]]:
+    """Autolev's driver loop, yielding ``(t, row)`` as each row is computed, so that a long
+    run can be written to its table without holding its rows (``run`` collects them)."""
+    return _Driver(model, inputs, numeric).rows(None, progress)
+
+
+class _Driver:
+    """One run's bound equations and its integrator step, checked before the first step:
+    the settings (``check_settings``) and the equations' finiteness at the initial state."""
+
+    def __init__(self, model: Model, inputs: Inputs, numeric: Numeric | None = None,
+                 functions: dict | None = None, dense: bool = False):
+        if not model.has_dynamics:
+            raise AlrunError("the script has no equations of motion to simulate (no KANE())")
+        check_settings(inputs.settings)
+        numeric = numeric or compile_model(model)
+        self.inputs, self.factors = inputs, numeric.factors
+        self.derivative, self.outputs = _bound(numeric, inputs.parameters, functions or {})
+        self.steps = [] if dense else None
+        self.visit = (lambda t, y, f: self.steps.append((t, y, f))) if dense else None
+
+    def rows(self, times, progress) -> Iterator[tuple[float, np.ndarray]]:
+        """``(t, row)`` at Autolev's PRINTINT rows, or at each of ``times``."""
+        s, y = self.inputs.settings, self.inputs.state.tolist()
+        if times is not None:
+            times = [float(t) for t in np.atleast_1d(np.asarray(times, dtype=float))]
+            if not times or any(b <= a for a, b in itertools.pairwise(times)):
+                raise AlrunError("times must be a non-empty, increasing sequence")
+        t0 = times[0] if times is not None else s["tinitial"]
+        _check_finite(self.derivative, t0, y, self.inputs)
+        if self.steps is not None:
+            self.steps.append((t0, y, self.derivative(t0, y)))
+        found = (_autolev_loop(self.advance, self.outputs, t0, y, s, progress) if times is None
+                 else _sampled(self.advance, self.outputs, times, y, progress))
+        for t, row in found:
+            yield t, np.asarray(row, dtype=float) * self.factors
+
+    def advance(self, t, y, t1):
+        """The state at ``t1`` from ``y`` at ``t``, in the script's words when it fails."""
+        s = self.inputs.settings
         try:
-            return integrate(derivative, t, y, t1, s["relerr"], s["abserr"], h, visit)[:2]
+            return integrate(self.derivative, t, y, t1, s["relerr"], s["abserr"], s["integstp"],
+                             self.visit)[:2]
         except StepTooSmall as error:
             raise AlrunError(f"numerical integration failed: {error}") from None
         except ARITHMETIC as error:  # Python floats raise where NumPy's give inf or nan
             raise AlrunError(f"numerical integration failed after t = {t:g}: the numbers "
                              f"overflowed or left the equations' domain ({error})") from None
-
-    if times is None:
-        rows, times = _autolev_loop(advance, outputs, t0, y, s, progress)
-    else:
-        rows = _sampled(advance, outputs, times, y, progress)
-    factors = numeric.factors
-    result = Run([c.name for c in model.columns], [c.unit for c in model.columns],
-                 np.array(rows) * factors, np.array(times))
-    if dense:
-        result.curve = _curve(steps, outputs, factors)
-    return result
 
 
 def _bound(numeric: Numeric, parameters: np.ndarray, functions: dict):
@@ -259,35 +282,32 @@ def _check_finite(derivative, t0, y, inputs: Inputs) -> None:
                             else ""))
 
 
-def _autolev_loop(advance, outputs, t0, y, s, progress) -> tuple[list, list]:
+def _autolev_loop(advance, outputs, t0, y, s, progress) -> Iterator:
     """Autolev's rows: one at TINITIAL, one every PRINTINT steps of INTEGSTP, and TFINAL."""
-    tf, h, t = s["tfinal"], s["integstp"], t0
-    rows, times, counter = [], [], 0
+    tf, h, t, counter = s["tfinal"], s["integstp"], t0, 0
     while True:
-        if (tf >= t0 and t + 0.01 * h >= tf) or (tf <= t0 and t + 0.01 * h <= tf):
+        if t + 0.01 * h >= tf:
             counter = -1
         if counter <= 0.01:
-            rows.append(outputs(t, y))
-            times.append(t)
+            yield t, outputs(t, y)
             if counter == -1:
-                break
+                return
             counter = s["printint"]
         t, y = advance(t, y, t + h)
         counter -= 1
         if progress is not None:
-            progress(min((t - t0) / (tf - t0), 1.0))
-    return rows, times
+            progress(min((t - t0) / (tf - t0), 1.0) if tf > t0 else 1.0)
 
 
-def _sampled(advance, outputs, times: list, y, progress) -> list:
+def _sampled(advance, outputs, times: list, y, progress) -> Iterator:
     """A row at each of ``times``, integrating from one to the next."""
-    rows, t = [outputs(times[0], y)], times[0]
+    t = times[0]
+    yield t, outputs(t, y)
     for t1 in times[1:]:
         t, y = advance(t, y, t1)
-        rows.append(outputs(t, y))
+        yield t, outputs(t, y)
         if progress is not None:
             progress((t - times[0]) / (times[-1] - times[0]))
-    return rows
 
 
 #: Points drawn in each integrator step of a dense curve.
@@ -313,3 +333,35 @@ def _curve(steps: list, outputs, factors) -> tuple[np.ndarray, np.ndarray]:
             times.append(ta + fraction * step)
             rows.append(outputs(times[-1], state.tolist()))
     return np.array(times), np.array(rows, dtype=float) * factors
+
+
+def check_settings(s: dict) -> None:
+    """Refuse integrator settings with which the run would never end, or mean nothing.
+
+    Autolev's loop steps from TINITIAL by INTEGSTP until TFINAL: a span the steps cannot
+    cross (TFINAL before TINITIAL, a step too small for the time's digits, more than
+    ``MAX_STEPS`` steps), a PRINTINT below 1 or tolerances of 0 are the script's mistakes.
+    """
+    for name, value in s.items():
+        if not math.isfinite(value):
+            raise AlrunError(f"{name.upper()} = {value:g} is not a finite number")
+    t0, tf, h, every = s["tinitial"], s["tfinal"], s["integstp"], s["printint"]
+    if h <= 0:
+        raise AlrunError(f"INTEGSTP must be positive, not {h:g}")
+    if tf < t0:
+        raise AlrunError(f"TFINAL = {tf:g} is before TINITIAL = {t0:g}; Autolev's programs "
+                         "integrate forward in time (give TFINAL >= TINITIAL)")
+    if h < MIN_RELATIVE_STEP * max(abs(t0), abs(tf)):
+        raise AlrunError(f"INTEGSTP = {h:g} is too small for times near "
+                         f"{max(abs(t0), abs(tf)):g}: the time would hardly advance (INTEGSTP "
+                         f"must be at least {MIN_RELATIVE_STEP:g} of |TINITIAL| and |TFINAL|)")
+    if (tf - t0) / h > MAX_STEPS:
+        raise AlrunError(f"TFINAL - TINITIAL = {tf - t0:g} is {(tf - t0) / h:.3g} steps of "
+                         f"INTEGSTP = {h:g}; alrun runs at most {MAX_STEPS:.0e} steps (make "
+                         "INTEGSTP larger or the time span shorter)")
+    if every < 1 or every != int(every):
+        raise AlrunError(f"PRINTINT must be a whole number of steps, at least 1, not {every:g}")
+    for name in ("abserr", "relerr"):
+        if s[name] <= 0:
+            raise AlrunError(f"{name.upper()} must be positive, not {s[name]:g} (the error "
+                             "test divides by ABSERR + RELERR * |state|)")

@@ -20,17 +20,29 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import UsageError
-from .table import format_table, read_table, table_script
+from .table import format_row, format_table, read_table, table_head, table_script
+
+
+def csv_head(filename: str, names: list, units: list, script: str | None = None) -> str:
+    """The header row of names (CSV has no room for the units or the script: JSON and
+    the ``.1`` keep them)."""
+    return _csv_line(names)
+
+
+def csv_row(row) -> str:
+    """One row of numbers, each in Python's shortest exact spelling."""
+    return _csv_line([repr(float(x)) for x in row])
+
+
+def _csv_line(cells: list) -> str:
+    stream = io.StringIO()
+    csv.writer(stream, lineterminator="\n").writerow(cells)
+    return stream.getvalue()
 
 
 def csv_text(filename: str, names: list, units: list, rows, script: str | None = None) -> str:
-    """A header row of names, then one row of numbers per printed time (CSV has no room
-    for the units or the script: JSON and the ``.1`` keep them)."""
-    stream = io.StringIO()
-    writer = csv.writer(stream, lineterminator="\n")
-    writer.writerow(names)
-    writer.writerows([repr(float(x)) for x in row] for row in rows)
-    return stream.getvalue()
+    """A header row of names, then one row of numbers per printed time."""
+    return csv_head(filename, names, units) + "".join(csv_row(row) for row in rows)
 
 
 def read_csv(path) -> tuple[list, list, np.ndarray]:
@@ -60,14 +72,19 @@ def read_json(path) -> tuple[list, list, np.ndarray]:
 
 @dataclass(frozen=True)
 class Format:
+    """A table format.  ``head`` and ``row`` (the text before the rows, and one row's) are
+    given for formats written row by row as a run goes; JSON, a column a line, is not."""
+
     suffix: str
     write: Callable[..., str]  # (filename, names, units, rows, script=None) -> text
     read: Callable[[Path], tuple]
+    head: Callable[..., str] | None = None  # (filename, names, units, script=None) -> text
+    row: Callable[[object], str] | None = None
 
 
 FORMATS = {
-    "autolev": Format(".1", format_table, read_table),
-    "csv": Format(".csv", csv_text, read_csv),
+    "autolev": Format(".1", format_table, read_table, table_head, format_row),
+    "csv": Format(".csv", csv_text, read_csv, csv_head, csv_row),
     "json": Format(".json", json_text, read_json),
 }
 

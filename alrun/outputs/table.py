@@ -7,8 +7,11 @@ users comparing runs).
 
 from __future__ import annotations
 
+import glob
 import os
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -42,12 +45,19 @@ def format_row(values) -> str:
 SCRIPT_LINE = "% SCRIPT: "
 
 
-def format_table(filename: str, names: list, units: list, rows, script: str | None = None) -> str:
-    """The whole ``.1`` file as Autolev wrote it; alrun names the ``script`` on the second
-    line (Autolev left it ``%``), so that a run can tell whose table it would replace."""
-    body = "".join(map(format_row, np.asarray(rows, dtype=float).tolist()))
+def table_head(filename: str, names: list, units: list, script: str | None = None) -> str:
+    """The ``.1`` file's text before its rows.  alrun names the ``script`` on the second
+    line (Autolev left it ``%``), so that a run can tell whose table it would replace; a
+    file name with a line break in it is written on one line, so that the rows stay the
+    only lines without ``%``."""
     second = f"{SCRIPT_LINE}{_one_line(script)}" if script else "%"
-    return f"% FILE: {filename}\n{second}\n{heading(names, units)}{body}"
+    return f"% FILE: {_one_line(filename)}\n{second}\n{heading(names, units)}"
+
+
+def format_table(filename: str, names: list, units: list, rows, script: str | None = None) -> str:
+    """The whole ``.1`` file as Autolev wrote it."""
+    body = "".join(map(format_row, np.asarray(rows, dtype=float).tolist()))
+    return table_head(filename, names, units, script) + body
 
 
 def _one_line(text: str) -> str:
@@ -65,20 +75,77 @@ def table_script(path) -> str | None:
     return second[len(SCRIPT_LINE):] if second.startswith(SCRIPT_LINE) else None
 
 
-def write_atomic(path: Path, text: str | bytes) -> None:
-    """Write ``text`` (or bytes: an image) to ``path`` through a temporary file and a rename."""
+@contextmanager
+def atomic(path: Path, binary: bool = False) -> Iterator:
+    """A stream on a new temporary file beside ``path``, renamed to ``path`` when the block
+    ends: a table streamed row by row appears only once complete, and never half-written.
+
+    The temporary, ``.NAME.PID.xxxxxxxx.tmp``, is removed when the block raises (an error,
+    Ctrl-C, SIGTERM made an exception by the CLI); one left by a killed process (SIGKILL) is
+    removed by the next write of ``path``.  An ``OSError`` names ``path``, never the
+    temporary.
+    """
     path = Path(path)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    binary = isinstance(text, bytes)
+    _remove_stale(path)
+    try:
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.{os.getpid()}.",
+                                             suffix=".tmp")
+    except OSError as error:
+        raise _naming(error, path) from None
+    PENDING.add(temporary)
     try:
         with (os.fdopen(handle, "wb") if binary else
               os.fdopen(handle, "w", encoding="utf-8", newline="\n")) as stream:
-            stream.write(text)
+            yield stream
         os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; outputs are ordinary files
         os.replace(temporary, path)
-    except BaseException:
+    except BaseException as error:
         Path(temporary).unlink(missing_ok=True)
+        if isinstance(error, OSError):
+            raise _naming(error, path) from None
         raise
+    finally:
+        PENDING.discard(temporary)
+
+
+#: The temporaries this process is writing, for ``remove_pending``.
+PENDING: set = set()
+
+
+def remove_pending() -> None:
+    """Remove the temporaries being written: for a process about to die of a signal that
+    it cannot turn into an exception (a sweep's worker stopped by its pool)."""
+    for temporary in list(PENDING):
+        Path(temporary).unlink(missing_ok=True)
+
+
+def write_atomic(path: Path, text: str | bytes) -> None:
+    """Write ``text`` (or bytes: an image) to ``path`` through a temporary file and a rename."""
+    with atomic(path, isinstance(text, bytes)) as stream:
+        stream.write(text)
+
+
+def _naming(error: OSError, path: Path) -> OSError:
+    """The same error about ``path`` (a full disk or a read-only folder is the output's)."""
+    return OSError(error.errno, error.strerror or str(error), str(path))
+
+
+def _remove_stale(path: Path) -> None:
+    """Remove the temporaries of ``path`` whose process is gone (killed while writing)."""
+    for leftover in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
+        pid = leftover.name[len(path.name) + 2:].split(".", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            leftover.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 def _umask() -> int:
