@@ -198,14 +198,42 @@ def _constrain(ev, node):
                          f"speeds, not {len(dependent)}", node.loc)
     equations = sp.Matrix([ws.explicit(e) for e in rows])
     coefficients = equations.jacobian(dependent)
-    if coefficients.det() == 0:
-        raise AlrunError("CONSTRAIN: the constraints do not fix the dependent speeds", node.loc)
     rest = equations.xreplace({u: 0 for u in dependent})
-    solution = [sp.simplify(e) for e in -coefficients.LUsolve(rest)]
+    solution = (_constrained(ws, coefficients, rest, node) if ws.autoz is not None
+                else _simplified(coefficients, rest, node))
     ws.dependent.update(dict(zip(dependent, solution)))
     for speed, value in zip(dependent, solution):
         ws.dependent[speed.diff(TIME)] = ws.kinematic(value.diff(TIME))
         ev.echo(str(speed.func), value)
+
+
+def _simplified(coefficients, rest, node) -> list:
+    """The dependent speeds written out and simplified (AUTOZ OFF, small systems)."""
+    if coefficients.det() == 0:
+        raise AlrunError("CONSTRAIN: the constraints do not fix the dependent speeds", node.loc)
+    return [sp.simplify(e) for e in -coefficients.LUsolve(rest)]
+
+
+def _constrained(ws, coefficients, rest, node) -> list:
+    """The dependent speeds in the independent ones with AUTOZ ON: ``u_dep = sum z u_i
+    (+ z)``, the z's from an elimination with no symbolic determinant."""
+    independent = [u for u in ws.speeds() if rest.has(u)]
+    columns = rest.jacobian(independent) if independent else sp.zeros(rest.rows, 0)
+    free = rest.xreplace({u: 0 for u in independent})
+    right = -columns.row_join(free)
+    try:
+        solved = ws.autoz.solve(coefficients, right, sample_points(ws))
+    except ZeroDivisionError:
+        raise AlrunError("CONSTRAIN: the constraints do not fix the dependent speeds",
+                         node.loc) from None
+    return [sum((solved[r, j] * u for j, u in enumerate(independent)), solved[r, -1])
+            for r in range(solved.rows)]
+
+
+def sample_points(ws) -> list:
+    """Where pivots are sized: every leaf at a generic value, and the same with every
+    variable (coordinates, speeds) at zero, the usual operating point."""
+    return [{}, {ws.symbols[v]: 0.0 for v in ws.variables}]
 
 
 def _names(ev, nodes) -> list:
@@ -227,13 +255,40 @@ def _solve(ev, node):
     equations = ev.expr(node.args[0])
     rows = list(equations) if kind_of(equations) == "matrix" else [equations]
     unknowns = [ev.expr(a) for a in node.args[1:]]
+    found = _solved_named(ev.ws, rows, unknowns, node) if ev.ws.autoz is not None else None
+    if found is not None:
+        _keep_solutions(ev, node, unknowns, found, simplify=False)
+        return
     found = sp.solve(rows, unknowns, dict=True)
     if not found:
         raise AlrunError("SOLVE found no solution", node.loc)
+    _keep_solutions(ev, node, unknowns, found)
+
+
+def _solved_named(ws, rows, unknowns, node):
+    """With AUTOZ ON, equations linear in the unknowns are solved by elimination into
+    z's (no symbolic determinant); None for others (SymPy's solve takes them)."""
+    equations = sp.Matrix([ws.explicit(e) for e in rows])
+    if len(rows) != len(unknowns):
+        return None
+    matrix = equations.jacobian(unknowns)
+    if any(e.has(*unknowns) for e in matrix):
+        return None
+    rest = equations.xreplace({x: 0 for x in unknowns})
+    try:
+        solved = ws.autoz.solve(matrix, -rest, sample_points(ws))
+    except ZeroDivisionError:
+        raise AlrunError("SOLVE found no solution (the equations do not fix the unknowns)",
+                         node.loc) from None
+    return [dict(zip(unknowns, solved))]
+
+
+def _keep_solutions(ev, node, unknowns, found, simplify=True) -> None:
+    """Echo each solution and keep it for RHS() and for D() of a solved rate."""
     for unknown, arg in zip(unknowns, node.args[1:]):
         if unknown not in found[0]:
             raise AlrunError("SOLVE could not solve for this one", arg.loc)
-        value = sp.simplify(found[0][unknown])
+        value = sp.simplify(found[0][unknown]) if simplify else found[0][unknown]
         ev.ws.solutions[unknown] = value
         name = arg.name + "'" * arg.primes if isinstance(arg, st.Name) else str(unknown)
         ev.echo(name, value)

@@ -110,13 +110,21 @@ def fr(ws: Workspace, loc=None) -> sp.Matrix:
         load = _known(ws, load)
         for r, partial in enumerate(_derivatives(ws, _known(ws, velocity), speeds, frame)):
             total[r] += dot(partial, load)
-    return sp.Matrix(total)
+    return named(ws, sp.Matrix(total)) if ws.autoz is not None else sp.Matrix(total)
 
 
 def frstar(ws: Workspace, loc=None) -> sp.Matrix:
-    """Generalized inertia forces of every body and particle with mass."""
+    """Generalized inertia forces of every body and particle with mass (with AUTOZ ON,
+    each coefficient of a u' and each rest named: ``z1*u1' + z2*u2' + z3``)."""
     coefficients, rest, accelerations = inertia_terms(ws, loc)
+    if ws.autoz is not None:
+        coefficients, rest = named(ws, coefficients), named(ws, rest)
     return _distributed(coefficients, accelerations) + rest
+
+
+def named(ws: Workspace, matrix: sp.Matrix) -> sp.Matrix:
+    """Each entry with the kinematical equations applied, then broken into z's."""
+    return matrix.applyfunc(lambda e: ws.zify(ws.kinematic(e)))
 
 
 @_remembered
@@ -181,6 +189,8 @@ def kane(ws: Workspace, loc=None) -> sp.Matrix:
         coefficients += active.jacobian(accelerations)
         active = active.xreplace({a: 0 for a in accelerations})
     coefficients, rest = ws.kinematic(coefficients), ws.kinematic(active + rest)
+    if ws.autoz is not None:
+        coefficients, rest = named(ws, coefficients), named(ws, rest)
     ws.equations = (coefficients, -rest)
     ws.zero = _distributed(coefficients, accelerations) + rest
     return ws.zero

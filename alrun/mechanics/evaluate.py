@@ -86,6 +86,13 @@ class Evaluator:
             raise AlrunError(message, statement.loc) from None
 
     def echo(self, name: str, value) -> None:
+        """Record a result, after the z's made since the last one (each is a result of
+        its own, numbered before the one that needed it, as in Autolev's transcript)."""
+        zees = self.ws.zees
+        if zees is not None and zees.shown < len(zees):
+            for z, definition in zees.new_since(zees.shown):
+                self.results.append(Result(self.line, z, definition))
+            zees.shown = len(zees)
         self.results.append(Result(self.line, name, value))
 
     # ---------------------------------------------------------- declarations

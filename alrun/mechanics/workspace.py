@@ -15,6 +15,7 @@ from sympy.physics.vector import ReferenceFrame, dynamicsymbols
 
 from ..errors import AlrunError
 from .frames import Frame
+from .zees import Zees
 
 TIME = dynamicsymbols._t
 
@@ -91,6 +92,19 @@ class Workspace:
     code: tuple | None = None  # (kind, filename, options)
     algebraic: tuple | None = None  # CODE ALGEBRAIC/NONLINEAR: (kind, equations, unknowns)
     degrees: bool = True
+    zees: Zees | None = None  # AUTOZ's named intermediates (made at the first AUTOZ ON)
+
+    @property
+    def autoz(self) -> Zees | None:
+        """The z table while ``AUTOZ ON`` holds (results are then broken into z's)."""
+        on = (self.settings.get("autoz") or "off").lower() == "on"
+        if on and self.zees is None:
+            self.zees = Zees(self.kinematic)
+        return self.zees if on else None
+
+    def zify(self, expr):
+        """``expr`` broken into named intermediates while AUTOZ is ON, else as it is."""
+        return self.autoz.zify(expr) if self.autoz is not None else expr
 
     # ------------------------------------------------------------ declaring
     def declare(self, name: str, kind: str, loc=None) -> str:

@@ -1,0 +1,250 @@
+"""AUTOZ: intermediate results named ``z1, z2, ...``, kept in order, as Autolev does.
+
+With ``AUTOZ ON`` the big steps (CONSTRAIN, FR(), FRSTAR(), KANE(), SOLVE, D()) break
+their results into named intermediates, so that expressions stay sums of products of a
+few names however large the system: Whipple's bicycle takes thousands of them where the
+written-out equations would not fit in memory.
+
+A ``z`` is a SymPy function application ``z(k, leaf, ...)`` whose first argument is its
+number and whose other arguments are the symbols and functions of time its definition
+depends on (so SymPy's quick "does not depend on x" checks stay right).  Its derivative
+by anything is a new ``z`` found by the chain rule through the definitions, computed
+in numbering order (no deep recursion) and remembered, so differentiating a result
+costs time in proportion to the number of z's it depends on, not to its written-out
+size.  ``Zees.plain`` turns them into plain symbols and an ordered list of definitions
+for the back ends, which evaluate each once, in order.
+"""
+
+from __future__ import annotations
+
+import random
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+
+
+class Zee(sp.Function):
+    """``z<k>``: a named intermediate result of a ``Zees`` table (see the module)."""
+
+    table: Zees | None = None  # set on each table's own subclass
+
+    @classmethod
+    def eval(cls, *args):
+        return None
+
+    @property
+    def number(self) -> int:
+        return int(self.args[0])
+
+    def _eval_derivative(self, s):
+        leaves = self.table.leaves[self.number - 1]
+        if s in leaves or not getattr(s, "is_Dummy", False):
+            return self.table.derivative(self.number, s)
+        # SymPy differentiates by a function of time through a Dummy put in its place
+        swapped = {new: old for old, new in zip(leaves, self.args[1:]) if old != new}
+        if s not in swapped:
+            return sp.S.Zero
+        return self.table.derivative(self.number, swapped[s]).xreplace({swapped[s]: s})
+
+    def _eval_subs(self, old, new):
+        """``subs`` sees through the name: the definition is substituted (a new z)."""
+        if not self.has(old):
+            return self
+        return self.table.make(self.table.definition(self.number).subs(old, new))
+
+    def _sympystr(self, printer):
+        return f"z{self.number}"
+
+    _latex = _sympystr
+
+
+class Zees:
+    """The ordered table of a workspace's z's."""
+
+    def __init__(self, rates=None):
+        self.Z = type("z", (Zee,), {"table": self})
+        self.definitions: list = []  # z_k's definition at index k - 1
+        self.leaves: list = []  # the leaves each definition depends on
+        self.children: list = []  # the numbers of the z's each definition names
+        self._by_definition: dict = {}
+        self._derivatives: dict = {}  # (k, variable) -> derivative
+        self.rates = rates or (lambda e: e)  # q' -> u, applied to time derivatives
+        self.shown = 0  # how many z's have been echoed
+
+    def __len__(self) -> int:
+        return len(self.definitions)
+
+    def definition(self, k: int):
+        return self.definitions[k - 1]
+
+    def make(self, definition):
+        """The z defined by ``definition`` (the same z for the same definition); numbers
+        and single names are not worth a name and are returned as they are."""
+        definition = sp.S(definition)
+        if definition.is_Atom or isinstance(definition, (Zee, AppliedUndef)) or (
+                definition.is_Mul and len(definition.args) == 2 and definition.args[0] == -1
+                and isinstance(definition.args[1], Zee)):
+            return definition
+        found = self._by_definition.get(definition)
+        if found is not None:
+            return found
+        leaves = tuple(sorted(_leaves(definition), key=sp.default_sort_key))
+        self.definitions.append(definition)
+        self.leaves.append(leaves)
+        self.children.append(tuple(z.number for z in definition.atoms(Zee)))
+        z = self.Z(sp.Integer(len(self.definitions)), *leaves)
+        self._by_definition[definition] = z
+        return z
+
+    def zify(self, expr):
+        """``expr`` with every sum and every function call named, bottom up: what is
+        left is a product of names (or a single name)."""
+        memo: dict = {}
+
+        def walk(e):
+            if e.is_Atom or isinstance(e, (Zee, AppliedUndef, sp.Derivative)):
+                return e
+            found = memo.get(e)
+            if found is None:
+                args = [walk(a) for a in e.args]
+                rebuilt = e.func(*args)
+                named = rebuilt.is_Add or rebuilt.is_Function or (
+                    rebuilt.is_Pow and not rebuilt.exp.is_Integer)
+                found = memo[e] = self.make(rebuilt) if named else rebuilt
+            return found
+
+        return walk(sp.S(expr))
+
+    def derivative(self, k: int, variable):
+        """``d z_k / d variable`` by the chain rule, every z it depends on first."""
+        key = (k, variable)
+        if key in self._derivatives:
+            return self._derivatives[key]
+        for j in sorted(self._depends(k)):
+            if (j, variable) not in self._derivatives:
+                self._derivatives[(j, variable)] = self._derivative_of(j, variable)
+        return self._derivatives[key]
+
+    def _derivative_of(self, k: int, variable):
+        leaves = self.leaves[k - 1]
+        if variable not in leaves and not any(
+                getattr(variable, "free_symbols", set()) & getattr(leaf, "free_symbols", set())
+                for leaf in leaves):
+            return sp.S.Zero
+        value = sp.diff(self.definitions[k - 1], variable)
+        if variable.is_Symbol and variable.name == "t":
+            value = self.rates(value)
+        return self.zify(value)
+
+    def _depends(self, k: int) -> set:
+        """The numbers of z_k and of every z its definition reaches."""
+        seen, stack = set(), [k]
+        while stack:
+            j = stack.pop()
+            if j in seen:
+                continue
+            seen.add(j)
+            stack.extend(c for c in self.children[j - 1] if c not in seen)
+        return seen
+
+    def new_since(self, start: int) -> list:
+        """``(name, definition)`` of every z made after the first ``start``."""
+        return [(f"z{k}", self.definitions[k - 1]) for k in range(start + 1, len(self) + 1)]
+
+    # ------------------------------------------------------------- numbers
+    def sample(self, expr, point: dict) -> float:
+        """``expr``'s value where each leaf has the value ``point`` gives it (a fresh one
+        from a fixed seed if none), for choosing pivots; remembered per point."""
+        cache = point.setdefault("_zees", {})
+
+        def value(e):
+            zs = sorted(e.atoms(Zee), key=lambda z: z.number)
+            mapping = {z: sp.sympify(zvalue(z.number)) for z in zs}
+            for leaf in _leaves(e):
+                if leaf not in point:
+                    seeded = random.Random(str(leaf))
+                    point[leaf] = seeded.uniform(0.3, 1.3)
+                mapping[leaf] = sp.Float(point[leaf])
+            return complex(sp.S(e).xreplace(mapping).evalf())
+
+        def zvalue(k):
+            if k not in cache:
+                for j in sorted(self._depends(k)):
+                    if j not in cache:
+                        cache[j] = value(self.definitions[j - 1])
+            return cache[k]
+
+        return abs(value(expr))
+
+    def solve(self, matrix: sp.Matrix, rhs: sp.Matrix, points: list) -> sp.Matrix:
+        """``matrix^-1 rhs`` by Gauss-Jordan elimination, every new entry named.
+
+        No symbolic determinant: each pivot is the entry of its column largest at the
+        sample ``points`` (the smaller of its sizes there), so a pivot that vanishes at
+        the usual zero configuration is avoided.  Raises ``ZeroDivisionError`` when no
+        entry of a column is non-zero.
+        """
+        n = matrix.rows
+        rows = [[self.zify(matrix[r, c]) for c in range(n)]
+                + [self.zify(rhs[r, c]) for c in range(rhs.cols)] for r in range(n)]
+        width = n + rhs.cols
+        for col in range(n):
+            scores = [(min(sizes), sizes[0], r) for r in range(col, n) if rows[r][col] != 0
+                      for sizes in [[self.sample(rows[r][col], p) for p in points]]]
+            best = max(scores, default=(0.0, 0.0, None))
+            if best[0] < 1e-12:  # zero at some point: the largest at the generic one
+                best = max(scores, key=lambda s: s[1], default=best)
+            if best[1] < 1e-12:
+                raise ZeroDivisionError(col)
+            rows[col], rows[best[2]] = rows[best[2]], rows[col]
+            pivot = rows[col][col]
+            rows[col] = [sp.S.Zero] * (col + 1) + [
+                self.zify(rows[col][j] / pivot) if rows[col][j] != 0 else sp.S.Zero
+                for j in range(col + 1, width)]
+            for r in range(n):
+                factor = rows[r][col]
+                if r == col or factor == 0:
+                    continue
+                rows[r] = [sp.S.Zero] * (col + 1) + [
+                    self.zify(rows[r][j] - factor * rows[col][j])
+                    if rows[col][j] != 0 else rows[r][j] for j in range(col + 1, width)]
+        return sp.Matrix([row[n:] for row in rows])
+
+    # ------------------------------------------------------ for the back ends
+    def plain(self, exprs: list) -> tuple[list, list]:
+        """``exprs`` with each z replaced by a plain symbol ``z<k>``, and the
+        ``(symbol, definition)`` pairs they need, in numbering order (each definition
+        in plain symbols too)."""
+        needed = set()
+        for e in exprs:
+            for z in sp.S(e).atoms(Zee):
+                needed |= self._depends(z.number)
+        symbols = {k: sp.Symbol(f"z{k}") for k in needed}
+        mapping = {}
+        pairs = []
+        for k in sorted(needed):
+            definition = self.definitions[k - 1]
+            zs = definition.atoms(Zee)
+            pairs.append((symbols[k], definition.xreplace({z: symbols[z.number] for z in zs})))
+            mapping[self.Z(sp.Integer(k), *self.leaves[k - 1])] = symbols[k]
+        out = [sp.S(e).xreplace({z: mapping[z] for z in sp.S(e).atoms(Zee)}) for e in exprs]
+        return out, pairs
+
+
+def _leaves(expr) -> set:
+    """The symbols and functions of time (not z's) that ``expr`` depends on."""
+    expr = sp.S(expr)
+    found = set(expr.free_symbols)
+    found |= {f for f in expr.atoms(AppliedUndef) if not isinstance(f, Zee)}
+    for z in expr.atoms(Zee):
+        found |= set(z.args[1:])
+    return {f for f in found if not (f.is_Symbol and f.name == "t" and _inside(f, found))}
+
+
+def _inside(t, found) -> bool:
+    """Whether time appears only as the argument of the functions already found."""
+    return any(isinstance(f, AppliedUndef) for f in found)
+
+
+def has_zees(expr) -> bool:
+    return bool(sp.S(expr).atoms(Zee)) if isinstance(expr, sp.Basic) else False
