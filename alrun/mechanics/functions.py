@@ -81,19 +81,10 @@ def _d(ev, node):
         if len(node.args) != 3:
             raise AlrunError("D of a vector needs a frame: D(v>, x, B)", node.loc)
         return ev.ws.kinematic(value.diff(variable, ev.ws.frame(ev.frame_arg(node.args[2]))))
-    value = _solved_rates(ev.ws, value)
     if kind_of(variable) == "matrix":
         return sp.ImmutableMatrix(sp.Matrix(list(value)).jacobian(list(variable)))
     return ev.ws.zify(ev.ws.kinematic(sp.diff(value, variable)))
 
-
-def _solved_rates(ws, value):
-    """Rates SOLVE gave (``u4' = ...``) replaced by their solutions, as Autolev's D()
-    differentiates the explicit rates: ``D(u4', q4)`` is a linearization entry."""
-    solved = {x: v for x, v in ws.solutions.items() if isinstance(x, sp.Derivative)}
-    if solved and isinstance(value, sp.Basic) and value.has(*solved):
-        return ws.kinematic(value.xreplace(solved))
-    return value
 
 
 def _taylor(ev, node):
