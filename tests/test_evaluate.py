@@ -150,3 +150,10 @@ def test_newtonian_origin_is_a_point_and_positions_chain_through_defined_ones():
     assert got["Z>"] == 0
     assert (got["Q>"] + got["P>"]).express(n).simplify() == 0
     assert ev.ws.kind("no") == "point" and not ev.ws.notes
+
+
+def test_code_algebraic_with_no_equations_names_the_program_only():
+    """``CODE ALGEBRAIC() F.m`` (Whipple.al): Autolev's program evaluates the OUTPUT and
+    ENCODE quantities at the inputs; there is nothing to solve."""
+    ev = run("CONSTANTS a\nX = 2*a\nCODE ALGEBRAIC() prog.m\n")
+    assert ev.ws.code[:2] == ("algebraic", "prog.m") and ev.ws.algebraic is None

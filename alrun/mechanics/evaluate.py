@@ -340,8 +340,9 @@ class Evaluator:
         """CODE DYNAMICS() / ODE() name the program; CODE ALGEBRAIC(EQN, x, y) and
         NONLINEAR(EQN, x, y) also give the equations (= 0) and the unknowns to solve for."""
         self.ws.code = (node.kind, node.filename, node.options, node.loc)
-        if node.kind not in ("algebraic", "nonlinear"):
-            return
+        if node.kind not in ("algebraic", "nonlinear") or (node.kind == "algebraic"
+                                                          and not node.args):
+            return  # CODE ALGEBRAIC() alone: evaluate the OUTPUT and ENCODE quantities
         if len(node.args) < 2:
             raise AlrunError(f"CODE {node.kind.upper()}(EQN, x, ...) needs the equations and "
                              "the unknowns", node.loc)
