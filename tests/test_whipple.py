@@ -64,7 +64,7 @@ def test_linearize_api_agrees_with_the_scripts_own_amat(whipple):
     amat = whipple.workspace.values["amat"]
     values = {"v": 5.0, "u6": -5.0 / 0.3}
     script = evaluate(whipple, list(amat), values).real.reshape(amat.shape)
-    linear = linearize(whipple, values, inputs=["T4", "T7"])
+    linear = linearize(whipple, values, inputs=["Tphi", "Tdelta"])
     assert linear.states == ["q1", "q2", "q3", "q4", "q5", "q6", "q7", "q8", "u4", "u6", "u7"]
     assert np.allclose(linear.A, script, rtol=1e-9, atol=1e-9)
     bmat = whipple.workspace.values["bmat"]

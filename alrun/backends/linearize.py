@@ -101,12 +101,10 @@ def _name(thing) -> str:
 
 
 def _values(leaves: list, values: dict) -> np.ndarray:
-    """Each leaf's value by its name (any case); a leaf with none is an error."""
+    """Each leaf's value by its name (any case); one with none is 0.0, as in Autolev's
+    programs (and alrun's runs, which warn about each)."""
     lower = {k.lower(): v for k, v in values.items()}
-    missing = [_name(x) for x in leaves if _name(x) not in lower]
-    if missing:
-        raise AlrunError(f"no value for {', '.join(missing)}")
-    return np.array([lower[_name(x)] for x in leaves], dtype=complex)
+    return np.array([lower.get(_name(x), 0.0) for x in leaves], dtype=complex)
 
 
 def evaluate(model: Model, exprs: list, values: dict) -> np.ndarray:

@@ -86,7 +86,6 @@ def _d(ev, node):
     return ev.ws.zify(ev.ws.kinematic(sp.diff(value, variable)))
 
 
-
 def _taylor(ev, node):
     """``TAYLOR(e, n1:n2, x=a, y=b)``: the terms of orders n1..n2 (total degree) of the
     Taylor series of e about x=a, y=b."""

@@ -68,6 +68,7 @@ class Zees:
         self.children: list = []  # the numbers of the z's each definition names
         self._by_definition: dict = {}
         self._derivatives: dict = {}  # (k, variable) -> derivative
+        self._plains: dict = {}  # k -> (definition in plain symbols, the way back)
         self.rates = rates or (lambda e: e)  # q' -> u, applied to time derivatives
         self.shown = 0  # how many z's have been echoed
 
@@ -126,15 +127,45 @@ class Zees:
         return self._derivatives[key]
 
     def _derivative_of(self, k: int, variable):
+        """One step of the chain rule: ``sum d def_k / d s * d s / d variable`` over the
+        names ``s`` in z_k's definition, each partial taken by a plain symbol (SymPy
+        differentiates by a symbol many times faster than by a function of time)."""
         leaves = self.leaves[k - 1]
         if variable not in leaves and not any(
                 getattr(variable, "free_symbols", set()) & getattr(leaf, "free_symbols", set())
                 for leaf in leaves):
             return sp.S.Zero
-        value = sp.diff(self.definitions[k - 1], variable)
-        if variable.is_Symbol and variable.name == "t":
-            value = self.rates(value)
-        return self.zify(value)
+        plain, back = self._plain(k)
+        timed = variable.is_Symbol and variable.name == "t"
+        terms = []
+        for s in plain.free_symbols:
+            original = back.get(s, s)
+            if isinstance(original, Zee):
+                rate = self._derivatives[(original.number, variable)]
+            elif original == variable:
+                rate = sp.S.One
+            elif timed and isinstance(original, (AppliedUndef, sp.Derivative)):
+                rate = original.diff(variable)
+            else:
+                continue
+            if rate != 0:
+                terms.append(plain.diff(s).xreplace(back) * rate)
+        value = sp.Add(*terms)
+        return self.zify(self.rates(value) if timed else value)
+
+    def _plain(self, k: int):
+        """z_k's definition with its z's and functions of time as plain symbols, and the
+        way back."""
+        found = self._plains.get(k)
+        if found is None:
+            definition = self.definitions[k - 1]
+            back = {sp.Symbol(f"_z{z.number}"): z for z in definition.atoms(Zee)}
+            back.update({sp.Dummy(str(f)): f for f in definition.atoms(AppliedUndef)
+                         if not isinstance(f, Zee)})
+            back.update({sp.Dummy(str(d)): d for d in definition.atoms(sp.Derivative)})
+            plain = definition.xreplace({v: s for s, v in back.items()})
+            found = self._plains[k] = (plain, back)
+        return found
 
     def _depends(self, k: int) -> set:
         """The numbers of z_k and of every z its definition reaches."""
