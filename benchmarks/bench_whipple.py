@@ -59,8 +59,15 @@ def alrun_whipple():
 def sympy_bicycle():
     """SymPy's bicycle: KanesMethod and linearize (after SymPy's test_kane3)."""
     import sympy as sp
-    from sympy.physics.mechanics import (KanesMethod, Point, ReferenceFrame, RigidBody,
-                                         dot, dynamicsymbols, inertia)
+    from sympy.physics.mechanics import (
+        KanesMethod,
+        Point,
+        ReferenceFrame,
+        RigidBody,
+        dot,
+        dynamicsymbols,
+        inertia,
+    )
 
     q1, q2, q4, q5 = dynamicsymbols("q1 q2 q4 q5")
     q1d, q2d, q4d, q5d = dynamicsymbols("q1 q2 q4 q5", 1)

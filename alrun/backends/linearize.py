@@ -48,52 +48,94 @@ class Linear:
         return np.linalg.eigvals(self.A)
 
 
-def straight_line(pairs: list, exprs: list, arguments: list):
-    """A Python function of one array (``arguments``' values, in order) computing the z
-    ``pairs`` in order and returning ``exprs``: printed from SymPy objects whose names
-    are all generated here (``a0..``, ``z0..``), never script text."""
-    names = {}
-    for i, arg in enumerate(arguments):
-        names[arg] = sp.Symbol(f"a{i}")
-    for i, (z, _) in enumerate(pairs):
-        names[z] = sp.Symbol(f"z{i}")
-    printer = NumPyPrinter({"fully_qualified_modules": False, "inline": True})
+#: SymPy functions and the NumPy ones the straight-line code calls.
+NUMPY = {"sin": "sin", "cos": "cos", "tan": "tan", "exp": "exp", "log": "log",
+         "asin": "arcsin", "acos": "arccos", "atan": "arctan", "sinh": "sinh",
+         "cosh": "cosh", "tanh": "tanh", "Abs": "abs", "sign": "sign"}
+
+
+class _Printer(NumPyPrinter):
+    """NumPy code where each z is the local ``z<k>`` and each leaf ``a<i>``: names are
+    printed from a table, and the sums and products AUTOZ leaves are printed directly
+    (fully parenthesized; SymPy's printer orders and re-checks every term, which took
+    most of the time for thousands of z's)."""
+
+    def __init__(self, leaves: dict):
+        super().__init__({"fully_qualified_modules": False, "inline": True, "order": "none"})
+        self.leaves = leaves
+
+    def code(self, e) -> str:
+        if e in self.leaves:
+            return self.leaves[e]
+        if e.is_Add or e.is_Mul:
+            return "(" + (" + " if e.is_Add else "*").join(self.code(a) for a in e.args) + ")"
+        if e.is_Pow:
+            return f"({self.code(e.base)}**{self.code(e.exp)})"
+        if e.is_Integer:
+            return str(int(e))
+        if e.is_Rational:
+            return f"({e.p}/{e.q})"
+        if e.is_Float or e.is_NumberSymbol:
+            return repr(float(e))
+        if e.is_Function and type(e).__name__ in NUMPY and len(e.args) == 1:
+            return f"{NUMPY[type(e).__name__]}({self.code(e.args[0])})"
+        return self._print(e)
+
+    def _print_z(self, expr):  # a z table's own class is named "z"
+        return f"z{expr.number}"
+
+    def _leaf(self, expr):
+        if expr not in self.leaves:
+            raise AlrunError(f"{expr} has no value here")
+        return self.leaves[expr]
+
+    _print_AppliedUndef = _print_Derivative = _leaf
+
+    def _print_Symbol(self, expr):
+        return "0.0" if expr == TIME else self._leaf(expr)
+
+
+def straight_line(zees, exprs: list, arguments: list):
+    """A Python function of one array (``arguments``' values, in order) computing the
+    z's ``exprs`` need, in order, and returning ``exprs``; printed from SymPy objects
+    with names generated here (``a0..``, ``z<k>``), never script text."""
+    printer = _Printer({arg: f"a{i}" for i, arg in enumerate(arguments)} | {TIME: "0.0"})
     lines = ["def _f(a):"]
     if arguments:
         lines.append("    " + ", ".join(f"a{i}" for i in range(len(arguments)))
                      + (", = a" if len(arguments) == 1 else " = a"))
-    for z, definition in pairs:
-        lines.append(f"    {names[z]} = {printer.doprint(_rename(definition, names))}")
-    body = ", ".join(printer.doprint(_rename(e, names)) for e in exprs)
+    for k in needed(zees, exprs):
+        lines.append(f"    z{k} = {printer.code(zees.definition(k))}")
+    body = ", ".join(printer.code(sp.S(e)) for e in exprs)
     lines.append(f"    return [{body}]")
     namespace = {name: getattr(np, name) for name in dir(np) if not name.startswith("_")}
     exec(compile("\n".join(lines), "<alrun linearize>", "exec"), namespace)  # noqa: S102
     return namespace["_f"]
 
 
-def _rename(expr, names: dict):
-    expr = sp.S(expr)
-    mapping = {a: names[a] for a in expr.atoms(AppliedUndef) if a in names}
-    mapping.update({s: names[s] for s in expr.free_symbols if s in names})
-    if TIME in expr.free_symbols and TIME not in mapping:
-        mapping[TIME] = sp.Float(0.0)
-    missing = [s for s in expr.atoms(AppliedUndef, sp.Symbol) if s not in mapping and s != TIME]
-    if missing:
-        raise AlrunError(f"{missing[0]} has no value here")
-    return expr.xreplace(mapping)
-
-
-def _leaves(pairs: list, exprs: list) -> list:
-    """Every symbol and function of time the expressions and z's depend on."""
-    zs = {z for z, _ in pairs}
+def needed(zees, exprs: list) -> list:
+    """The numbers of the z's ``exprs`` reach, in order (none without a z table)."""
+    if zees is None:
+        return []
     found = set()
-    for e in [*exprs, *(d for _, d in pairs)]:
+    for e in exprs:
+        for z in sp.S(e).atoms(zees.Z):
+            found |= zees.depends(z.number)
+    return sorted(found)
+
+
+def _leaves(zees, exprs: list) -> list:
+    """Every symbol and function of time the expressions and their z's depend on."""
+    found = set()
+    for e in exprs:
         e = sp.S(e)
-        found |= {f for f in e.atoms(AppliedUndef)} | {s for s in e.free_symbols
-                                                          if s not in zs and s != TIME}
-    functions_args = {s for f in found if isinstance(f, AppliedUndef) for s in f.free_symbols}
-    return sorted((f for f in found if f not in functions_args or isinstance(f, AppliedUndef)),
-                  key=str)
+        found |= {f for f in e.atoms(AppliedUndef) if zees is None or not isinstance(f, zees.Z)}
+        found |= {s for s in e.free_symbols if s != TIME}
+        if zees is not None:
+            for z in e.atoms(zees.Z):
+                found |= set(zees.leaves[z.number - 1])
+    inner = {s for f in found if isinstance(f, AppliedUndef) for s in f.free_symbols}
+    return sorted((f for f in found if f not in inner), key=str)
 
 
 def _name(thing) -> str:
@@ -111,12 +153,9 @@ def evaluate(model: Model, exprs: list, values: dict) -> np.ndarray:
     """The numeric values of workspace expressions (z's and all) at ``values`` (names
     -> numbers, any case: the INPUT values overridden by ``values``)."""
     exprs = list(exprs)
-    zees = model.workspace.zees if model.workspace is not None else None
-    pairs = []
-    if zees is not None:
-        exprs, pairs = zees.plain(exprs)
-    leaves = _leaves(pairs, exprs)
-    f = straight_line(pairs, exprs, leaves)
+    zees = _zees(model)
+    leaves = _leaves(zees, exprs)
+    f = straight_line(zees, exprs, leaves)
     result = f(_values(leaves, {**model_values(model), **values}))
     return np.array([complex(v) for v in np.broadcast_arrays(*result)] if result else [])
 
@@ -138,15 +177,12 @@ def linearize(model: Model, op_point: dict | None = None, inputs=()) -> Linear:
     chosen = [_input(model, name) for name in inputs]
     columns = [c.expr for c in model.columns]
     exprs = [*model.kindiffs, *model.mass_matrix, *model.forcing, *columns]
-    zees = model.workspace.zees if model.workspace is not None else None
-    pairs = []
-    if zees is not None:
-        exprs, pairs = zees.plain(exprs)
-    leaves = _leaves(pairs, exprs)
+    zees = _zees(model)
+    leaves = _leaves(zees, exprs)
     for extra in [*states, *chosen]:
         if extra not in leaves:
             leaves.append(extra)
-    f = straight_line(pairs, exprs, leaves)
+    f = straight_line(zees, exprs, leaves)
     values = {**{_name(s): 0.0 for s in [*states, *chosen]}, **model_values(model),
               **(op_point or {})}
     base = _values(leaves, values)
@@ -175,6 +211,10 @@ def linearize(model: Model, op_point: dict | None = None, inputs=()) -> Linear:
     b, d = jacobian(chosen)
     return Linear([_name(s) for s in states], [_name(r) for r in chosen],
                   [col.name for col in model.columns], a, b, c, d)
+
+
+def _zees(model: Model):
+    return model.workspace.zees if model.workspace is not None else None
 
 
 def _input(model: Model, name: str):

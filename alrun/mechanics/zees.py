@@ -68,7 +68,6 @@ class Zees:
         self.children: list = []  # the numbers of the z's each definition names
         self._by_definition: dict = {}
         self._derivatives: dict = {}  # (k, variable) -> derivative
-        self._plains: dict = {}  # k -> (definition in plain symbols, the way back)
         self.rates = rates or (lambda e: e)  # q' -> u, applied to time derivatives
         self.shown = 0  # how many z's have been echoed
 
@@ -89,7 +88,7 @@ class Zees:
         found = self._by_definition.get(definition)
         if found is not None:
             return found
-        leaves = tuple(sorted(_leaves(definition), key=sp.default_sort_key))
+        leaves = tuple(sorted(_leaves(definition), key=str))
         self.definitions.append(definition)
         self.leaves.append(leaves)
         self.children.append(tuple(z.number for z in definition.atoms(Zee)))
@@ -121,53 +120,35 @@ class Zees:
         key = (k, variable)
         if key in self._derivatives:
             return self._derivatives[key]
-        for j in sorted(self._depends(k)):
+        for j in sorted(self.depends(k)):
             if (j, variable) not in self._derivatives:
                 self._derivatives[(j, variable)] = self._derivative_of(j, variable)
         return self._derivatives[key]
 
     def _derivative_of(self, k: int, variable):
-        """One step of the chain rule: ``sum d def_k / d s * d s / d variable`` over the
-        names ``s`` in z_k's definition, each partial taken by a plain symbol (SymPy
-        differentiates by a symbol many times faster than by a function of time)."""
+        """One step of the chain rule, forward through z_k's definition: each name's
+        rate is 1 (the variable), its derivative z (a z, already found), its time
+        derivative (by time, then the kinematical equations) or 0."""
         leaves = self.leaves[k - 1]
         if variable not in leaves and not any(
                 getattr(variable, "free_symbols", set()) & getattr(leaf, "free_symbols", set())
                 for leaf in leaves):
             return sp.S.Zero
-        plain, back = self._plain(k)
         timed = variable.is_Symbol and variable.name == "t"
-        terms = []
-        for s in plain.free_symbols:
-            original = back.get(s, s)
-            if isinstance(original, Zee):
-                rate = self._derivatives[(original.number, variable)]
-            elif original == variable:
-                rate = sp.S.One
-            elif timed and isinstance(original, (AppliedUndef, sp.Derivative)):
-                rate = original.diff(variable)
-            else:
-                continue
-            if rate != 0:
-                terms.append(plain.diff(s).xreplace(back) * rate)
-        value = sp.Add(*terms)
+
+        def rate(name):
+            if isinstance(name, Zee):
+                return self._derivatives[(name.number, variable)]
+            if name == variable:
+                return sp.S.One
+            if timed and isinstance(name, (AppliedUndef, sp.Derivative)):
+                return name.diff(variable)
+            return sp.S.Zero
+
+        value = forward(self.definitions[k - 1], rate, {})
         return self.zify(self.rates(value) if timed else value)
 
-    def _plain(self, k: int):
-        """z_k's definition with its z's and functions of time as plain symbols, and the
-        way back."""
-        found = self._plains.get(k)
-        if found is None:
-            definition = self.definitions[k - 1]
-            back = {sp.Symbol(f"_z{z.number}"): z for z in definition.atoms(Zee)}
-            back.update({sp.Dummy(str(f)): f for f in definition.atoms(AppliedUndef)
-                         if not isinstance(f, Zee)})
-            back.update({sp.Dummy(str(d)): d for d in definition.atoms(sp.Derivative)})
-            plain = definition.xreplace({v: s for s, v in back.items()})
-            found = self._plains[k] = (plain, back)
-        return found
-
-    def _depends(self, k: int) -> set:
+    def depends(self, k: int) -> set:
         """The numbers of z_k and of every z its definition reaches."""
         seen, stack = set(), [k]
         while stack:
@@ -200,7 +181,7 @@ class Zees:
 
         def zvalue(k):
             if k not in cache:
-                for j in sorted(self._depends(k)):
+                for j in sorted(self.depends(k)):
                     if j not in cache:
                         cache[j] = value(self.definitions[j - 1])
             return cache[k]
@@ -249,7 +230,7 @@ class Zees:
         needed = set()
         for e in exprs:
             for z in sp.S(e).atoms(Zee):
-                needed |= self._depends(z.number)
+                needed |= self.depends(z.number)
         symbols = {k: sp.Symbol(f"z{k}") for k in needed}
         mapping = {}
         pairs = []
@@ -262,20 +243,53 @@ class Zees:
         return out, pairs
 
 
+def forward(e, rate, memo: dict):
+    """``d e`` by forward differentiation: ``rate(name)`` is each name's derivative
+    (names: symbols, functions of time, their derivatives, z's).  Linear in the size of
+    ``e``, where SymPy's ``diff`` by a function of time substitutes and searches first."""
+    found = memo.get(e)
+    if found is not None:
+        return found
+    if e.is_Number or e.is_NumberSymbol:
+        d = sp.S.Zero
+    elif e.is_Symbol or isinstance(e, (Zee, AppliedUndef, sp.Derivative)):
+        d = rate(e)
+    elif e.is_Add:
+        d = sp.Add(*[forward(a, rate, memo) for a in e.args])
+    elif e.is_Mul:
+        parts = [forward(a, rate, memo) for a in e.args]
+        d = sp.Add(*[sp.Mul(*e.args[:i], p, *e.args[i + 1:])
+                     for i, p in enumerate(parts) if p != 0])
+    elif e.is_Pow:
+        base, exponent = e.args
+        d_base, d_exponent = forward(base, rate, memo), forward(exponent, rate, memo)
+        d = sp.S.Zero
+        if d_base != 0:
+            d += exponent * base ** (exponent - 1) * d_base
+        if d_exponent != 0:
+            d += e * sp.log(base) * d_exponent
+    elif e.is_Function:
+        parts = [forward(a, rate, memo) for a in e.args]
+        d = sp.Add(*[e.fdiff(i + 1) * p for i, p in enumerate(parts) if p != 0])
+    else:
+        raise TypeError(f"cannot differentiate {type(e).__name__} through z's")
+    memo[e] = d
+    return d
+
+
 def _leaves(expr) -> set:
-    """The symbols and functions of time (not z's) that ``expr`` depends on."""
-    expr = sp.S(expr)
-    found = set(expr.free_symbols)
-    found |= {f for f in expr.atoms(AppliedUndef) if not isinstance(f, Zee)}
-    for z in expr.atoms(Zee):
-        found |= set(z.args[1:])
-    return {f for f in found if not (f.is_Symbol and f.name == "t" and _inside(f, found))}
-
-
-def _inside(t, found) -> bool:
-    """Whether time appears only as the argument of the functions already found."""
-    return any(isinstance(f, AppliedUndef) for f in found)
-
-
-def has_zees(expr) -> bool:
-    return bool(sp.S(expr).atoms(Zee)) if isinstance(expr, sp.Basic) else False
+    """The symbols and functions of time (not z's) that ``expr`` depends on: a z's
+    own leaves are taken from its arguments, without walking its definition."""
+    found, stack, seen = set(), [sp.S(expr)], set()
+    while stack:
+        e = stack.pop()
+        if e in seen:
+            continue
+        seen.add(e)
+        if isinstance(e, Zee):
+            found.update(e.args[1:])
+        elif isinstance(e, AppliedUndef) or (e.is_Symbol and e.name != "t"):
+            found.add(e)
+        elif not e.is_Atom:
+            stack.extend(e.args)
+    return found
