@@ -1,5 +1,8 @@
 """SymPy helpers that every stage shares (the evaluator, the code generator, the printer).
 
+``Zee`` is AUTOZ's named intermediate (``z12``): made and differentiated by the
+evaluator's table (``mechanics/zees.py``), evaluated in order by the back ends.
+
 ``fold`` is Autolev's habit of keeping trigonometric entries short: Kane's method leaves
 sums like ``L*sin(q)**2 + L*cos(q)**2`` and products of sines and cosines of relative
 angles, which folding turns into ``L`` and ``cos(q1+q2)`` in milliseconds where
@@ -35,3 +38,38 @@ def _fold_sum(entry):
                for s in expanded.atoms(sp.Pow)
                if isinstance(s.base, sp.sin) and s.exp.is_Integer and s.exp >= 2}
     return TR10i(sp.expand(expanded.xreplace(squares)))
+
+
+class Zee(sp.Function):
+    """``z<k>``: a named intermediate result of a ``Zees`` table (see the module)."""
+
+    table = None  # its mechanics.zees.Zees table, set on each table's own subclass
+
+    @classmethod
+    def eval(cls, *args):
+        return None
+
+    @property
+    def number(self) -> int:
+        return int(self.args[0])
+
+    def _eval_derivative(self, s):
+        leaves = self.table.leaves[self.number - 1]
+        if s in leaves or not getattr(s, "is_Dummy", False):
+            return self.table.derivative(self.number, s)
+        # SymPy differentiates by a function of time through a Dummy put in its place
+        swapped = {new: old for old, new in zip(leaves, self.args[1:]) if old != new}
+        if s not in swapped:
+            return sp.S.Zero
+        return self.table.derivative(self.number, swapped[s]).xreplace({swapped[s]: s})
+
+    def _eval_subs(self, old, new):
+        """``subs`` sees through the name: the definition is substituted (a new z)."""
+        if not self.has(old):
+            return self
+        return self.table.make(self.table.definition(self.number).subs(old, new))
+
+    def _sympystr(self, printer):
+        return f"z{self.number}"
+
+    _latex = _sympystr

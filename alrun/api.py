@@ -124,6 +124,50 @@ def solve(model: Model, **overrides) -> Run:
     return solve_equations(model, resolve_inputs(model, check_overrides(model, overrides)))
 
 
+def linearize(model: Model, point: dict | None = None, inputs=()):
+    """``x' = A dx + B dr`` (and ``y = C dx + D dr`` for the outputs) about ``point``
+    (names -> values in the script's UNITS, overriding the INPUT values); ``inputs``
+    names the constants or SPECIFIED quantities ``r``.  See ``backends/linearize.py``."""
+    from .backends.linearize import linearize as linear_model
+    from .model import degree_factor
+
+    point = point or {}
+    check_overrides(model, {k: v for k, v in point.items()
+                            if k.lower() not in {str(s).lower() for s in model.states}})
+    units = {k.lower(): u for k, (_, u) in model.inputs.items()}
+    radians = {k: float(v) * degree_factor(units.get(k.lower())) for k, v in point.items()}
+    return linear_model(model, radians, inputs)
+
+
+def write_linear(linear, path: Path, table_format: str = "autolev") -> str:
+    """The linear model as JSON (``--format json``) or as text tables; returns the text."""
+    import json
+
+    import numpy as np
+
+    def rows(m):
+        return [[float(x) for x in row] for row in np.atleast_2d(m)]
+
+    eigen = linear.eigenvalues
+    if table_format == "json":
+        text = json.dumps({"states": linear.states, "inputs": linear.inputs,
+                           "outputs": linear.outputs, "A": rows(linear.A), "B": rows(linear.B),
+                           "C": rows(linear.C), "D": rows(linear.D),
+                           "eigenvalues": [[float(e.real), float(e.imag)] for e in eigen]},
+                          indent=1) + "\n"
+    else:
+        parts = [f"states: {' '.join(linear.states)}", f"inputs: {' '.join(linear.inputs)}"]
+        for name in "ABCD":
+            matrix = getattr(linear, name)
+            parts.append(f"{name} ({matrix.shape[0]} x {matrix.shape[1]})")
+            parts += ["  " + " ".join(f"{x: .10e}" for x in row) for row in matrix]
+        parts.append("eigenvalues of A (real, imaginary)")
+        parts += [f"  {e.real: .14e} {e.imag: .14e}" for e in eigen]
+        text = "\n".join(parts) + "\n"
+    path.write_text(text, encoding="utf-8")
+    return text
+
+
 def run_inputs(model: Model, inputs: Inputs, numeric=None, progress=None) -> Run:
     """What the script's CODE statement asks for: solve its equations, or simulate
     (``progress(fraction)`` is called as the simulation advances)."""

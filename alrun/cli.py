@@ -31,6 +31,18 @@ def _parse_set(ctx, param, values):
     return pairs
 
 
+def _parse_point(ctx, param, value):
+    """``--linearize NAME=VALUE,...`` -> {name: float} (empty: the INPUT values)."""
+    if value is None:
+        return None
+    items = [item for item in value.split(",") if item.strip()]
+    return _parse_set(ctx, param, items)
+
+
+def _parse_names(ctx, param, value):
+    return [name.strip() for name in (value or "").split(",") if name.strip()]
+
+
 def _parse_sweep(ctx, param, values):
     """``NAME=v1,v2,...`` items -> {name: [value texts]}, each value a number."""
     sweeps = {}
@@ -169,6 +181,12 @@ def _warn_missing(names, strict: bool = False) -> None:
               help="Also print the Autolev transcript (FILE.all) on stdout.")
 @click.option("--emit", metavar="LANG", help="Write a standalone program (py) instead of "
               "simulating; --set/--tfinal become its defaults.")
+@click.option("--linearize", "point", callback=_parse_point, metavar="NAME=VALUE,...",
+              help="Write the linear model about this point (other values: the INPUTs): "
+                   "A, B, C, D and A's eigenvalues, to <name>_linear.txt (.json with "
+                   "--format json), instead of simulating.")
+@click.option("--inputs", "linear_inputs", callback=_parse_names, metavar="NAME,...",
+              help="With --linearize: the constants or SPECIFIED quantities of B and D.")
 @click.option("--strict", is_flag=True,
               help="Refuse to run when a constant or initial value has no INPUT value.")
 @click.option("--debug", is_flag=True, help="Show Python tracebacks (for bug reports).")
@@ -176,7 +194,7 @@ def _warn_missing(names, strict: bool = False) -> None:
               help="Derive the model afresh and do not store it (see ALRUN_CACHE_DIR).")
 @click.version_option(__version__, prog_name="alrun")
 def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, quiet, show_transcript,
-         emit, strict, debug, no_cache):
+         emit, point, linear_inputs, strict, debug, no_cache):
     """Run the Autolev script SCRIPT and write its output table.
 
     \b
@@ -186,6 +204,7 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
       alrun examples/project2.al --tfinal 0.5 --sweep TB=-10,-20 --sweep TC=-10,-20 --plot
       alrun examples/project2.al --format csv --quiet
       alrun examples/project2.al --emit py
+      alrun Whipple.al --linearize u6=-16.6667,v=5 --inputs Tphi,Tdelta
 
     \b
     Shell completion (bash; zsh and fish likewise):
@@ -216,6 +235,10 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
         if emit is not None:
             _emit(model, overrides, sweeps, emit, outdir)
             return
+        if point is not None:
+            _linearize(model, {**overrides, **point}, linear_inputs, outdir,
+                       table_format.lower(), quiet)
+            return
         if plot:
             from .outputs.plot import require_matplotlib
 
@@ -241,6 +264,18 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
         error = _as_alrun_error(error)
         click.echo(format_error(error, text, script), err=True)
         sys.exit(exit_code(error))
+
+
+def _linearize(model, point, inputs, outdir, table_format, quiet) -> None:
+    from . import api
+
+    suffix = ".json" if table_format == "json" else ".txt"
+    outdir.mkdir(parents=True, exist_ok=True)
+    path = outdir / f"{model.name}_linear{suffix}"
+    text = api.write_linear(api.linearize(model, point, inputs), path, table_format)
+    if not quiet:
+        click.echo(text, nl=False)
+        click.echo(f"alrun: the linear model is in {path}", err=True)
 
 
 def _as_alrun_error(error: Exception):

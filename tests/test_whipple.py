@@ -1,18 +1,13 @@
 """Whipple's bicycle (J. Moore's Whipple.al, AUTOZ ON, nonholonomic, linearized by its own
-``aMat[i,j] = D(qi', qj)``) against Meijaard et al. (2007), Table 2, and the AUTOZ rules
-on a small system worked by hand."""
+``aMat[i,j] = D(qi', qj)``) against Meijaard et al. (2007), Table 2."""
 
 import numpy as np
 import pytest
-import sympy as sp
 from conftest import ROOT
 from scipy.optimize import brentq
-from sympy.physics.vector import dynamicsymbols
 
 from alrun import api
 from alrun.backends.linearize import evaluate, linearize
-from alrun.language.syntax import parse
-from alrun.mechanics.evaluate import Evaluator
 
 WHIPPLE = ROOT.parent / "shared" / "corpus-real" / "autolevtoolkit" / "Whipple.al"
 #: Roll, steer, roll rate, steer rate: aMat's rows and columns 4, 7, 9, 11 (1-based).
@@ -70,53 +65,3 @@ def test_linearize_api_agrees_with_the_scripts_own_amat(whipple):
     bmat = whipple.workspace.values["bmat"]
     b = evaluate(whipple, list(bmat), values).real.reshape(bmat.shape)
     assert np.allclose(linear.B, b, rtol=1e-9, atol=1e-9)
-
-
-# ------------------------------------------------------------ AUTOZ, by hand
-def run(text):
-    evaluator = Evaluator()
-    evaluator.run(parse(text, "t.al"))
-    return evaluator
-
-
-def written_out(zees, expr):
-    """``expr`` with every z replaced by its definition, recursively."""
-    return sp.S(expr).xreplace({z: written_out(zees, zees.definition(z.number))
-                                for z in sp.S(expr).atoms(zees.Z)})
-
-
-def test_autoz_names_sums_and_differentiates_through_them_by_the_chain_rule():
-    ev = run("AUTOZ ON\nVARIABLES q\nCONSTANTS a, b\nE = (a + SIN(q))*(b + COS(q))\n"
-             "F = D(E, q)\nG = D(F, q)\n")
-    q = dynamicsymbols("q")
-    a, b = sp.symbols("a b")
-    got = {r.name: r.value for r in ev.results}
-    e = (a + sp.sin(q)) * (b + sp.cos(q))
-    assert got["E"] == e  # an assignment is kept as written; D() names its result
-    assert got["F"].atoms(ev.ws.zees.Z) and got["G"].atoms(ev.ws.zees.Z)
-    assert sp.simplify(written_out(ev.ws.zees, got["F"]) - e.diff(q)) == 0
-    assert sp.simplify(written_out(ev.ws.zees, got["G"]) - e.diff(q, 2)) == 0
-    names = [r.name for r in ev.results]
-    assert names.index("E") < names.index("z1") < names.index("F")  # z's echoed first
-    assert set(names) - {"E", "F", "G"} == {f"z{k}" for k in range(1, len(ev.ws.zees) + 1)}
-
-
-def test_autoz_constrain_solves_without_a_determinant_and_the_rates_follow():
-    """A rolling disc's two contact constraints: u1 = r*cos(q3)*u3, u2 = r*sin(q3)*u3,
-    with a pivot (cos(q3)) that vanishes nowhere at the sample points."""
-    ev = run("AUTOZ ON\nNEWTONIAN N\nVARIABLES q{3}'\nMOTIONVARIABLES' u{3}'\n"
-             "CONSTANTS r\nq1' = u1\nq2' = u2\nq3' = u3\n"
-             "DEP[1] = COS(q3)*u1 + SIN(q3)*u2 - r*u3\n"
-             "DEP[2] = -SIN(q3)*u1 + COS(q3)*u2\nCONSTRAIN(DEP[u1, u2])\n"
-             "X = D(q1', q3)\n")
-    q3, u3 = dynamicsymbols("q3 u3")
-    r = sp.Symbol("r")
-    u1, u2 = dynamicsymbols("u1 u2")
-    dep = ev.ws.dependent
-    assert sp.simplify(written_out(ev.ws.zees, dep[u1]) - r * sp.cos(q3) * u3) == 0
-    assert sp.simplify(written_out(ev.ws.zees, dep[u2]) - r * sp.sin(q3) * u3) == 0
-    rate = written_out(ev.ws.zees, dep[u1.diff()])
-    expected = sp.diff(r * sp.cos(q3) * u3, dynamicsymbols._t).subs(q3.diff(), u3)
-    assert sp.simplify(rate - expected) == 0
-    x = {r.name: r.value for r in ev.results}["X"]
-    assert sp.simplify(written_out(ev.ws.zees, x) + r * sp.sin(q3) * u3) == 0

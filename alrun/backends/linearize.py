@@ -25,6 +25,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 from sympy.printing.numpy import NumPyPrinter
 
+from ..algebra import Zee
 from ..errors import AlrunError
 from ..model import TIME, Model
 
@@ -153,7 +154,7 @@ def evaluate(model: Model, exprs: list, values: dict) -> np.ndarray:
     """The numeric values of workspace expressions (z's and all) at ``values`` (names
     -> numbers, any case: the INPUT values overridden by ``values``)."""
     exprs = list(exprs)
-    zees = _zees(model)
+    zees = table_of(exprs)
     leaves = _leaves(zees, exprs)
     f = straight_line(zees, exprs, leaves)
     result = f(_values(leaves, {**model_values(model), **values}))
@@ -177,7 +178,7 @@ def linearize(model: Model, op_point: dict | None = None, inputs=()) -> Linear:
     chosen = [_input(model, name) for name in inputs]
     columns = [c.expr for c in model.columns]
     exprs = [*model.kindiffs, *model.mass_matrix, *model.forcing, *columns]
-    zees = _zees(model)
+    zees = table_of(exprs)
     leaves = _leaves(zees, exprs)
     for extra in [*states, *chosen]:
         if extra not in leaves:
@@ -213,8 +214,12 @@ def linearize(model: Model, op_point: dict | None = None, inputs=()) -> Linear:
                   [col.name for col in model.columns], a, b, c, d)
 
 
-def _zees(model: Model):
-    return model.workspace.zees if model.workspace is not None else None
+def table_of(exprs: list):
+    """The z table of the z's in ``exprs`` (each z's class knows it), or None."""
+    for e in exprs:
+        for z in sp.S(e).atoms(Zee):
+            return z.table
+    return None
 
 
 def _input(model: Model, name: str):

@@ -19,6 +19,7 @@ spellings: a lowered expression is never read back as code.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import keyword
 import math
@@ -27,7 +28,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ..algebra import fold
+from ..algebra import Zee, fold
 from ..errors import AlrunError
 from ..model import TIME, Model
 
@@ -36,7 +37,7 @@ LEAN_LIMIT = 200
 #: Systems up to this many speeds are solved in closed form.
 CLOSED_FORM = 3
 #: The shapes of the names lowering generates; script names never take these shapes.
-GENERATED = r"x\d+|coef_\d+_\d+|rhs_\d+|det"
+GENERATED = r"x\d+|z\d+|coef_\d+_\d+|rhs_\d+|det"
 
 
 class Names:
@@ -133,6 +134,8 @@ def lower(model: Model, names: Names, order: str = "canonical") -> Lowered:
     ``order`` is ``sympy.cse``'s: "canonical" gives text that does not depend on hashing
     (emitted programs), "none" is faster for large systems (the internal module).
     """
+    zees = _Zees(model, names)
+    model = zees.model
     kinematic = [lean(names.plain(e)) for e in model.kindiffs]
     entries, solve = {}, None
     if model.speeds:
@@ -144,9 +147,55 @@ def lower(model: Model, names: Names, order: str = "canonical") -> Lowered:
         solve = _solve(Solve(matrix, list(forcing), unknowns))
     steps, left = _cse([*kinematic, *entries.values()], order)
     k = len(kinematic)
-    derivatives = Block([*steps, *zip(entries, left[k:])], left[:k])
-    outputs = Block(*_cse([lean(names.plain(c.expr)) for c in model.columns], order))
+    derivatives = Block([*zees.steps([*kinematic, *entries.values()]), *steps,
+                         *zip(entries, left[k:])], left[:k])
+    columns = [lean(names.plain(c.expr)) for c in model.columns]
+    steps, left = _cse(columns, order)
+    outputs = Block([*zees.steps(columns), *steps], left)
     return Lowered(names, derivatives, solve, outputs)
+
+
+class _Zees:
+    """AUTOZ's z's as steps: each z a plain symbol ``z<k>``, computed once, in order,
+    before the block that needs it (as Autolev's programs do); ``model`` is the model
+    with its z's replaced by those symbols."""
+
+    def __init__(self, model: Model, names: Names):
+        exprs = [*model.kindiffs, *(model.mass_matrix or []), *(model.forcing or []),
+                 *(c.expr for c in model.columns)]
+        found = {z for e in exprs for z in sp.S(e).atoms(Zee)}
+        self.table = next(iter(found)).table if found else None
+        self.symbols, self.definitions = {}, {}
+        if self.table is None:
+            self.model = model
+            return
+        numbers = sorted(set().union(*(self.table.depends(z.number) for z in found)))
+        for k in numbers:
+            self.symbols[k] = sp.Symbol(names.take(f"z{k}"))
+        for k in numbers:
+            self.definitions[self.symbols[k]] = names.plain(self._plain(self.table.definition(k)))
+        plain = self._plain
+        self.model = dataclasses.replace(
+            model, kindiffs=[plain(e) for e in model.kindiffs],
+            mass_matrix=model.mass_matrix.applyfunc(plain) if model.mass_matrix is not None
+            else None,
+            forcing=model.forcing.applyfunc(plain) if model.forcing is not None else None,
+            columns=[dataclasses.replace(c, expr=plain(c.expr)) for c in model.columns])
+
+    def _plain(self, expr):
+        return sp.S(expr).xreplace({z: self.symbols[z.number] for z in sp.S(expr).atoms(Zee)})
+
+    def steps(self, exprs: list) -> list:
+        """The (symbol, definition) steps ``exprs`` need, in numbering order."""
+        wanted, stack = set(), [s for e in exprs for s in sp.S(e).free_symbols
+                                if s in self.definitions]
+        while stack:
+            s = stack.pop()
+            if s not in wanted:
+                wanted.add(s)
+                stack.extend(d for d in self.definitions[s].free_symbols
+                             if d in self.definitions)
+        return [(s, d) for s, d in self.definitions.items() if s in wanted]
 
 
 def lean(expr: sp.Expr) -> sp.Expr:

@@ -22,40 +22,7 @@ import random
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-
-class Zee(sp.Function):
-    """``z<k>``: a named intermediate result of a ``Zees`` table (see the module)."""
-
-    table: Zees | None = None  # set on each table's own subclass
-
-    @classmethod
-    def eval(cls, *args):
-        return None
-
-    @property
-    def number(self) -> int:
-        return int(self.args[0])
-
-    def _eval_derivative(self, s):
-        leaves = self.table.leaves[self.number - 1]
-        if s in leaves or not getattr(s, "is_Dummy", False):
-            return self.table.derivative(self.number, s)
-        # SymPy differentiates by a function of time through a Dummy put in its place
-        swapped = {new: old for old, new in zip(leaves, self.args[1:]) if old != new}
-        if s not in swapped:
-            return sp.S.Zero
-        return self.table.derivative(self.number, swapped[s]).xreplace({swapped[s]: s})
-
-    def _eval_subs(self, old, new):
-        """``subs`` sees through the name: the definition is substituted (a new z)."""
-        if not self.has(old):
-            return self
-        return self.table.make(self.table.definition(self.number).subs(old, new))
-
-    def _sympystr(self, printer):
-        return f"z{self.number}"
-
-    _latex = _sympystr
+from ..algebra import Zee
 
 
 class Zees:
