@@ -119,3 +119,15 @@ def test_linearize_away_from_rest_and_a_bad_input_name():
         assert "nope" in str(error)
     else:
         raise AssertionError("an unknown input name must be refused")
+
+
+def test_taylor_of_zero_about_the_speeds_leaves_no_dt_of_zero():
+    """TAYLOR(ZERO, 0:1, q=0, u=0): u' is not expanded about, so it stays u' (SymPy's
+    substitution inside the derivative gave DT(0) terms)."""
+    text = PENDULUM.replace("AUTOZ ON\n", "").split("KANE()")[0]
+    ev = run(text + "LIN = TAYLOR(ZERO, 0:1, q=0, u=0)\n")
+    lin = {r.name: r.value for r in ev.results}["LIN"]
+    q, u = dynamicsymbols("q u")
+    g, L, m = sp.symbols("g L m")
+    assert not lin.atoms(sp.Derivative) - {u.diff()}
+    assert sp.expand(lin[0] + L * m * (g * q + L * u.diff())) == 0

@@ -100,9 +100,13 @@ def _taylor(ev, node):
     scaled = {x: a + eps * (x - a) for x, a in about.items()}
 
     def series(e):
-        f = sp.S(e).xreplace(scaled)
+        # a rate not expanded about (u' when only u=0 is given) stays as it is: scaling
+        # the u inside it would leave DT(0) terms
+        rates = {d: sp.Dummy() for d in sp.S(e).atoms(sp.Derivative) if d not in about}
+        f = sp.S(e).xreplace(rates).xreplace(scaled)
         terms = [sp.diff(f, eps, k).subs(eps, 0) / sp.factorial(k) for k in range(high + 1)]
-        return sp.expand(sum(terms[low:], sp.S.Zero))
+        return sp.expand(sum(terms[low:], sp.S.Zero)).xreplace(
+            {v: d for d, v in rates.items()})
 
     return entrywise(value, series)
 
