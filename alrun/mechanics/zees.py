@@ -55,10 +55,11 @@ class Zees:
         found = self._by_definition.get(definition)
         if found is not None:
             return found
-        leaves = tuple(sorted(_leaves(definition), key=str))
+        leaves, children = _names(definition)
+        leaves = tuple(sorted(leaves, key=str))
         self.definitions.append(definition)
         self.leaves.append(leaves)
-        self.children.append(tuple(z.number for z in definition.atoms(Zee)))
+        self.children.append(tuple(children))
         z = self.Z(sp.Integer(len(self.definitions)), *leaves)
         self._by_definition[definition] = z
         return z
@@ -74,7 +75,8 @@ class Zees:
             found = memo.get(e)
             if found is None:
                 args = [walk(a) for a in e.args]
-                rebuilt = e.func(*args)
+                same = all(a is b for a, b in zip(args, e.args))
+                rebuilt = e if same else e.func(*args)
                 named = rebuilt.is_Add or rebuilt.is_Function or (
                     rebuilt.is_Pow and not rebuilt.exp.is_Integer)
                 found = memo[e] = self.make(rebuilt) if named else rebuilt
@@ -245,9 +247,14 @@ def forward(e, rate, memo: dict):
 
 
 def _leaves(expr) -> set:
-    """The symbols and functions of time (not z's) that ``expr`` depends on: a z's
+    """The symbols and functions of time (not z's) that ``expr`` depends on."""
+    return _names(expr)[0]
+
+
+def _names(expr) -> tuple[set, set]:
+    """``expr``'s leaves (symbols, functions of time) and the numbers of its z's; a z's
     own leaves are taken from its arguments, without walking its definition."""
-    found, stack, seen = set(), [sp.S(expr)], set()
+    found, children, stack, seen = set(), set(), [sp.S(expr)], set()
     while stack:
         e = stack.pop()
         if e in seen:
@@ -255,8 +262,9 @@ def _leaves(expr) -> set:
         seen.add(e)
         if isinstance(e, Zee):
             found.update(e.args[1:])
+            children.add(e.number)
         elif isinstance(e, AppliedUndef) or (e.is_Symbol and e.name != "t"):
             found.add(e)
         elif not e.is_Atom:
             stack.extend(e.args)
-    return found
+    return found, children
