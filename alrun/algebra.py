@@ -45,10 +45,6 @@ class Zee(sp.Function):
 
     table = None  # its mechanics.zees.Zees table, set on each table's own subclass
 
-    @classmethod
-    def eval(cls, *args):
-        return None
-
     @property
     def number(self) -> int:
         return int(self.args[0])
@@ -73,3 +69,17 @@ class Zee(sp.Function):
         return f"z{self.number}"
 
     _latex = _sympystr
+
+
+def written_out(expr, memo: dict | None = None):
+    """``expr`` with every z replaced by its definition, all the way down (for consumers
+    that take one expression, such as ``lambdify``; the straight-line printers keep z's)."""
+    memo = {} if memo is None else memo
+    expr = sp.S(expr)
+    zs = expr.atoms(Zee)
+    if not zs:
+        return expr
+    for z in sorted(zs, key=lambda z: z.number):
+        if z not in memo:
+            memo[z] = written_out(z.table.final(z.number), memo)
+    return expr.xreplace({z: memo[z] for z in zs})

@@ -92,6 +92,8 @@ def degree_factor(unit: str | None) -> float:
 
 def build_model(ws: Workspace, name: str, source: str) -> Model:
     """Collect the workspace's dynamics, inputs and outputs into a ``Model``."""
+    if ws.zees is not None:  # the z's are evaluated in EXPLICIT's terms, as the model is
+        ws.zees.written = ws.explicit
     coordinates = ws.coordinates()
     speeds = ws.speeds()
     kindiffs = [ws.explicit(ws.kindiffs[q.diff(TIME)]) for q in coordinates]

@@ -154,10 +154,12 @@ def sympy_bicycle():
               mfork: 4, mframe: 85, mwf: 3, mwr: 2, g: 9.81}
     point = {q1: 0, q2: 0, q4: 0, q5: 0, u1: 0, u2: 0, u3: v / rad_r, u4: 0, u5: 0,
              u6: v / rad_f}
-    forcing_lin = kane.linearize(op_point=point, A_and_B=True, linear_solver="CRAMER")[0]
-    a = np.array(forcing_lin.subs(values).subs(v, 5.0).evalf(), dtype=float)
-    # states [q1, q2, q5, q4, u2, u3, u5]: roll q2, steer q5 and their rates u2, u5
-    rows = [1, 2, 4, 6]
+    a = kane.linearize(op_point=[kane.kindiffdict(), point], A_and_B=True,
+                       linear_solver="CRAMER")[0]
+    a = np.array(a.xreplace(values).xreplace({v: 5.0}).evalf(), dtype=float)
+    # roll q2, steer q5 and their rates u2, u5, in KanesMethod's state order:
+    # [q1, q2, q5, u2, u3, u5] (independent states) or with q4 (and u1, u4, u6) as well
+    rows = {6: [1, 2, 3, 5], 7: [1, 2, 4, 6], 10: [1, 2, 5, 7]}[a.shape[0]]
     return np.linalg.eigvals(a[np.ix_(rows, rows)])
 
 

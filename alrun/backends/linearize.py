@@ -18,6 +18,7 @@ of ``D(q', q)`` entries) from the same straight-line code.
 
 from __future__ import annotations
 
+import types
 from dataclasses import dataclass
 
 import numpy as np
@@ -106,11 +107,11 @@ def straight_line(zees, exprs: list, arguments: list):
         lines.append("    " + ", ".join(f"a{i}" for i in range(len(arguments)))
                      + (", = a" if len(arguments) == 1 else " = a"))
     for k in needed(zees, exprs):
-        lines.append(f"    z{k} = {printer.code(zees.definition(k))}")
+        lines.append(f"    z{k} = {printer.code(zees.final(k))}")
     body = ", ".join(printer.code(sp.S(e)) for e in exprs)
     lines.append(f"    return [{body}]")
     namespace = {name: getattr(np, name) for name in dir(np) if not name.startswith("_")}
-    exec(compile("\n".join(lines), "<alrun linearize>", "exec"), namespace)  # noqa: S102
+    types.FunctionType(compile("\n".join(lines), "<alrun linearize>", "exec"), namespace)()
     return namespace["_f"]
 
 

@@ -173,7 +173,7 @@ class _Zees:
         for k in numbers:
             self.symbols[k] = sp.Symbol(names.take(f"z{k}"))
         for k in numbers:
-            self.definitions[self.symbols[k]] = names.plain(self._plain(self.table.definition(k)))
+            self.definitions[self.symbols[k]] = names.plain(self._plain(self.table.final(k)))
         plain = self._plain
         self.model = dataclasses.replace(
             model, kindiffs=[plain(e) for e in model.kindiffs],

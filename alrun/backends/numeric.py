@@ -102,12 +102,14 @@ def _lambdified(model) -> Callable:
     """``bind`` built on ``lambdify``: slower, but it prints any SymPy function."""
     import sympy as sp
 
+    from ..algebra import written_out
     from .lower import positional
 
     mapping, t, y, p = positional(model)
+    memo: dict = {}
 
     def plain(exprs):
-        return [sp.S(e).xreplace(mapping) for e in exprs]
+        return [written_out(e, memo).xreplace(mapping) for e in exprs]
 
     def function(exprs):
         return sp.lambdify((t, y, p), plain(exprs), "numpy", cse=True)

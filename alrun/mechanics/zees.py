@@ -36,6 +36,8 @@ class Zees:
         self._by_definition: dict = {}
         self._derivatives: dict = {}  # (k, variable) -> derivative
         self.rates = rates or (lambda e: e)  # q' -> u, applied to time derivatives
+        self.written = lambda e: e  # EXPLICIT, for evaluation (set by the model)
+        self._finals: dict = {}
         self.shown = 0  # how many z's have been echoed
 
     def __len__(self) -> int:
@@ -43,6 +45,13 @@ class Zees:
 
     def definition(self, k: int):
         return self.definitions[k - 1]
+
+    def final(self, k: int):
+        """z_k's definition for evaluation: with ``written`` applied (EXPLICIT: assigned
+        variables and specified quantities by their expressions), remembered."""
+        if k not in self._finals:
+            self._finals[k] = self.written(self.definitions[k - 1])
+        return self._finals[k]
 
     def make(self, definition):
         """The z defined by ``definition`` (the same z for the same definition); numbers
@@ -140,7 +149,7 @@ class Zees:
 
         def value(e):
             zs = sorted(e.atoms(Zee), key=lambda z: z.number)
-            mapping = {z: sp.sympify(zvalue(z.number)) for z in zs}
+            mapping = {z: _number(zvalue(z.number)) for z in zs}
             for leaf in _leaves(e):
                 if leaf not in point:
                     seeded = random.Random(str(leaf))
@@ -268,3 +277,7 @@ def _names(expr) -> tuple[set, set]:
         elif not e.is_Atom:
             stack.extend(e.args)
     return found, children
+
+
+def _number(value: complex):
+    return sp.Float(value.real) + sp.I * sp.Float(value.imag) if value.imag else sp.Float(value.real)
