@@ -10,7 +10,9 @@ from click.testing import CliRunner
 from sympy.physics.vector import dynamicsymbols
 
 import alrun
+from alrun import api
 from alrun.cli import main
+from alrun.errors import AlrunError
 from alrun.language.syntax import parse
 from alrun.mechanics.evaluate import Evaluator
 
@@ -110,12 +112,12 @@ def test_cli_linearize_writes_a_b_c_d_and_the_eigenvalues(tmp_path):
 
 def test_linearize_away_from_rest_and_a_bad_input_name():
     model = alrun.loads(PENDULUM, "p.al")
-    linear = alrun.api.linearize(model, {"q": 0.3}, inputs=["L"])
+    linear = api.linearize(model, {"q": 0.3}, inputs=["L"])
     assert np.allclose(linear.A, [[0, 1], [-9.81 / 2 * np.cos(0.3), 0]], atol=1e-13)
     assert np.allclose(linear.B, [[0], [9.81 * np.sin(0.3) / 4]], atol=1e-13)  # d/dL
     try:
-        alrun.api.linearize(model, {}, inputs=["nope"])
-    except alrun.errors.AlrunError as error:
+        api.linearize(model, {}, inputs=["nope"])
+    except AlrunError as error:
         assert "nope" in str(error)
     else:
         raise AssertionError("an unknown input name must be refused")
@@ -131,3 +133,12 @@ def test_taylor_of_zero_about_the_speeds_leaves_no_dt_of_zero():
     g, L, m = sp.symbols("g L m")
     assert not lin.atoms(sp.Derivative) - {u.diff()}
     assert sp.expand(lin[0] + L * m * (g * q + L * u.diff())) == 0
+
+
+def test_transcript_echoes_each_z_with_its_own_number_before_its_user():
+    text = api.transcript(alrun.loads(PENDULUM, "p.al"))
+    lines = text.splitlines()
+    z_line = next(i for i, line in enumerate(lines) if "z1 = SIN(q)" in line)
+    zero_line = next(i for i, line in enumerate(lines) if line.startswith("-> (")
+                     and "ZERO = " in line)
+    assert z_line < zero_line and "g*z1" in lines[zero_line]

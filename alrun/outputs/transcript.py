@@ -84,6 +84,9 @@ class AutolevPrinter(StrPrinter):
 
     _print_exp = _print_Function
 
+    def _print_z(self, expr):  # AUTOZ's named intermediates (their class is named "z")
+        return f"z{expr.number}"
+
     def _print_Derivative(self, expr):
         """``u1'``, ``q1''``; any other derivative as ``DT(...)`` (d/dt) or ``D(f, x)``."""
         if isinstance(expr.expr, AppliedUndef) and all(v == TIME for v, _ in expr.variable_count):
