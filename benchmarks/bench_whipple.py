@@ -156,7 +156,11 @@ def sympy_bicycle():
              u6: v / rad_f}
     a = kane.linearize(op_point=[kane.kindiffdict(), point], A_and_B=True,
                        linear_solver="CRAMER")[0]
-    a = np.array(a.xreplace(values).xreplace({v: 5.0}).evalf(), dtype=float)
+    a = a.subs(point).xreplace(values).xreplace({v: 5.0}).evalf()
+    left = a.free_symbols | a.atoms(sp.Function)
+    if left:
+        raise RuntimeError(f"the linear model still holds {sorted(map(str, left))}")
+    a = np.array(a, dtype=float)
     # roll q2, steer q5 and their rates u2, u5, in KanesMethod's state order:
     # [q1, q2, q5, u2, u3, u5] (independent states) or with q4 (and u1, u4, u6) as well
     rows = {6: [1, 2, 3, 5], 7: [1, 2, 4, 6], 10: [1, 2, 5, 7]}[a.shape[0]]
@@ -164,12 +168,32 @@ def sympy_bicycle():
 
 
 def octave_whipple():
-    """GNU Octave running Autolev's WhippleAlgebraic.m (in a scratch folder)."""
+    """GNU Octave running Autolev's WhippleAlgebraic.m (in a scratch folder); its aMat,
+    at the script's INPUT values (u6 = 0), read back entry by entry."""
     program = SHARED / "autolevtoolkit" / "WhippleAlgebraic.m"
     with tempfile.TemporaryDirectory() as scratch:
         shutil.copy(program, scratch)
-        subprocess.run(["octave", "--no-gui", "--quiet", "--eval", "WhippleAlgebraic"],
-                       cwd=scratch, check=True, capture_output=True, timeout=600)
+        done = subprocess.run(["octave", "--no-gui", "--quiet", "--eval",
+                               "WhippleAlgebraic; global aMat; fprintf('%.17g\\n', aMat');"],
+                              check=False, cwd=scratch, capture_output=True, text=True,
+                              timeout=600)  # it complains on exit after printing
+    numbers = []
+    for line in done.stdout.split():
+        try:
+            numbers.append(float(line))
+        except ValueError:
+            continue
+    return np.array(numbers[-121:]).reshape(11, 11)
+
+
+def alrun_at_inputs():
+    """alrun's aMat at the script's INPUT values (u6 = 0), as WhippleAlgebraic.m has it."""
+    import alrun
+    from alrun.backends.linearize import evaluate
+
+    model = alrun.load(WHIPPLE)
+    amat = model.workspace.values["amat"]
+    return evaluate(model, list(amat), {}).real.reshape(amat.shape)
 
 
 def main() -> int:
@@ -190,8 +214,12 @@ def main() -> int:
         seconds, found = timed("SymPy KanesMethod bicycle", sympy_bicycle)
         rows.append(("SymPy KanesMethod + linearize (test_kane3's bicycle)", seconds, found))
     if not options.no_octave and shutil.which("octave"):
-        seconds, _ = timed("Octave WhippleAlgebraic.m", octave_whipple)
+        seconds, octave = timed("Octave WhippleAlgebraic.m", octave_whipple)
         rows.append(("GNU Octave running Autolev's WhippleAlgebraic.m", seconds, None))
+        ours = alrun_at_inputs()
+        scale = np.maximum(np.abs(octave), 1.0)
+        print(f"  aMat at the INPUT values, alrun vs Octave: max |difference| / max(|entry|, 1)"
+              f" = {np.max(np.abs(ours - octave) / scale):.1e} over 121 entries")
     expected = sorted(MEIJAARD, key=lambda z: (z.real, z.imag))
     print("\n| run | wall s | x alrun | max eigenvalue error vs Meijaard |\n|---|---|---|---|")
     for label, s, values in rows:
