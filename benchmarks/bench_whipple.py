@@ -160,19 +160,31 @@ def sympy_bicycle():
     left = a.free_symbols | a.atoms(sp.Function)
     if left:
         raise RuntimeError(f"the linear model still holds {sorted(map(str, left))}")
-    a = np.array(a, dtype=float)
+    a = np.array([[complex(x) for x in a.row(i)] for i in range(a.rows)])
+    if np.max(np.abs(a.imag)) > 1e-12 * max(1.0, np.max(np.abs(a.real))):
+        raise RuntimeError("the linear model is complex")
+    a = a.real
     # roll q2, steer q5 and their rates u2, u5, in KanesMethod's state order:
     # [q1, q2, q5, u2, u3, u5] (independent states) or with q4 (and u1, u4, u6) as well
     rows = {6: [1, 2, 3, 5], 7: [1, 2, 4, 6], 10: [1, 2, 5, 7]}[a.shape[0]]
     return np.linalg.eigvals(a[np.ix_(rows, rows)])
 
 
-def octave_whipple():
-    """GNU Octave running Autolev's WhippleAlgebraic.m (in a scratch folder); its aMat,
-    at the script's INPUT values (u6 = 0), read back entry by entry."""
-    program = SHARED / "autolevtoolkit" / "WhippleAlgebraic.m"
+#: A state away from rest, for the entry-by-entry comparison (at rest most entries are 0).
+AWAY = {"q4": 0.1, "q7": 0.2, "u4": 0.3, "u6": -50 / 3, "u7": -0.2}
+
+
+def octave_whipple(values=None):
+    """GNU Octave running Autolev's WhippleAlgebraic.m (a copy in a scratch folder, its
+    input lines set to ``values``); its aMat read back entry by entry."""
+    import re
+
+    text = (SHARED / "autolevtoolkit" / "WhippleAlgebraic.m").read_text()
+    for name, value in (values or {}).items():
+        text = re.sub(rf"^({name}\s+=\s+)[^;]+;", rf"\g<1>{value!r};", text, count=1,
+                      flags=re.MULTILINE)
     with tempfile.TemporaryDirectory() as scratch:
-        shutil.copy(program, scratch)
+        (Path(scratch) / "WhippleAlgebraic.m").write_text(text)
         done = subprocess.run(["octave", "--no-gui", "--quiet", "--eval",
                                "WhippleAlgebraic; global aMat; fprintf('%.17g\\n', aMat');"],
                               check=False, cwd=scratch, capture_output=True, text=True,
@@ -186,14 +198,14 @@ def octave_whipple():
     return np.array(numbers[-121:]).reshape(11, 11)
 
 
-def alrun_at_inputs():
-    """alrun's aMat at the script's INPUT values (u6 = 0), as WhippleAlgebraic.m has it."""
+def alrun_at(values):
+    """alrun's aMat at the script's INPUT values with ``values`` changed."""
     import alrun
     from alrun.backends.linearize import evaluate
 
     model = alrun.load(WHIPPLE)
     amat = model.workspace.values["amat"]
-    return evaluate(model, list(amat), {}).real.reshape(amat.shape)
+    return evaluate(model, list(amat), values).real.reshape(amat.shape)
 
 
 def main() -> int:
@@ -216,10 +228,12 @@ def main() -> int:
     if not options.no_octave and shutil.which("octave"):
         seconds, octave = timed("Octave WhippleAlgebraic.m", octave_whipple)
         rows.append(("GNU Octave running Autolev's WhippleAlgebraic.m", seconds, None))
-        ours = alrun_at_inputs()
-        scale = np.maximum(np.abs(octave), 1.0)
-        print(f"  aMat at the INPUT values, alrun vs Octave: max |difference| / max(|entry|, 1)"
-              f" = {np.max(np.abs(ours - octave) / scale):.1e} over 121 entries")
+        for values in ({}, AWAY):
+            octave, ours = octave_whipple(values), alrun_at(values)
+            error = np.max(np.abs(ours - octave) / np.maximum(np.abs(octave), 1.0))
+            print(f"  aMat at the INPUT values with {values or 'no change'}: alrun vs Octave, "
+                  f"max |difference| / max(|entry|, 1) = {error:.1e} over 121 entries, "
+                  f"{np.count_nonzero(octave)} non-zero")
     expected = sorted(MEIJAARD, key=lambda z: (z.real, z.imag))
     print("\n| run | wall s | x alrun | max eigenvalue error vs Meijaard |\n|---|---|---|---|")
     for label, s, values in rows:
