@@ -11,8 +11,8 @@ depends on (so SymPy's quick "does not depend on x" checks stay right).  Its der
 by anything is a new ``z`` found by the chain rule through the definitions, computed
 in numbering order (no deep recursion) and remembered, so differentiating a result
 costs time in proportion to the number of z's it depends on, not to its written-out
-size.  ``Zees.plain`` turns them into plain symbols and an ordered list of definitions
-for the back ends, which evaluate each once, in order.
+size.  The back ends (``backends/lower.py``, ``backends/linearize.py``) evaluate each z once,
+in numbering order.
 """
 
 from __future__ import annotations
@@ -199,26 +199,6 @@ class Zees:
                     self.zify(rows[r][j] - factor * rows[col][j])
                     if rows[col][j] != 0 else rows[r][j] for j in range(col + 1, width)]
         return sp.Matrix([row[n:] for row in rows])
-
-    # ------------------------------------------------------ for the back ends
-    def plain(self, exprs: list) -> tuple[list, list]:
-        """``exprs`` with each z replaced by a plain symbol ``z<k>``, and the
-        ``(symbol, definition)`` pairs they need, in numbering order (each definition
-        in plain symbols too)."""
-        needed = set()
-        for e in exprs:
-            for z in sp.S(e).atoms(Zee):
-                needed |= self.depends(z.number)
-        symbols = {k: sp.Symbol(f"z{k}") for k in needed}
-        mapping = {}
-        pairs = []
-        for k in sorted(needed):
-            definition = self.definitions[k - 1]
-            zs = definition.atoms(Zee)
-            pairs.append((symbols[k], definition.xreplace({z: symbols[z.number] for z in zs})))
-            mapping[self.Z(sp.Integer(k), *self.leaves[k - 1])] = symbols[k]
-        out = [sp.S(e).xreplace({z: mapping[z] for z in sp.S(e).atoms(Zee)}) for e in exprs]
-        return out, pairs
 
 
 def forward(e, rate, memo: dict):
