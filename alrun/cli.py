@@ -204,7 +204,7 @@ def main(script, tfinal, overrides, sweeps, jobs, table_format, plot, outdir, qu
       alrun examples/project2.al --tfinal 0.5 --sweep TB=-10,-20 --sweep TC=-10,-20 --plot
       alrun examples/project2.al --format csv --quiet
       alrun examples/project2.al --emit py
-      alrun Whipple.al --linearize u6=-16.6667,v=5 --inputs Tphi,Tdelta
+      alrun Whipple.al --linearize u6=-16.6667 --inputs Tphi,Tdelta
 
     \b
     Shell completion (bash; zsh and fish likewise):
