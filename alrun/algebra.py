@@ -1,5 +1,8 @@
 """SymPy helpers that every stage shares (the evaluator, the code generator, the printer).
 
+``Zee`` is AUTOZ's named intermediate (``z12``): made and differentiated by the
+evaluator's table (``mechanics/zees.py``), evaluated in order by the back ends.
+
 ``fold`` is Autolev's habit of keeping trigonometric entries short: Kane's method leaves
 sums like ``L*sin(q)**2 + L*cos(q)**2`` and products of sines and cosines of relative
 angles, which folding turns into ``L`` and ``cos(q1+q2)`` in milliseconds where
@@ -13,12 +16,70 @@ from sympy.simplify.fu import TR10i
 
 
 def fold(entry):
-    """Expand, write ``sin(x)^2`` as ``1 - cos(x)^2``, fold sums of angles; keep the shorter."""
+    """Expand, write ``sin(x)^2`` as ``1 - cos(x)^2``, fold sums of angles; keep the shorter.
+
+    A quotient with sines or cosines below the line (a solved acceleration, its
+    derivatives in a linear model) has its top and bottom folded apart: TR10i on the
+    expanded sum of such fractions takes minutes for a double pendulum's A matrix.
+    """
     if not entry.has(sp.sin, sp.cos):
         return entry
+    numerator, denominator = sp.fraction(sp.together(entry))
+    if denominator.has(sp.sin, sp.cos):
+        folded = _fold_sum(numerator) / _fold_sum(denominator)
+    else:
+        folded = _fold_sum(entry)
+    return folded if sp.count_ops(folded) < sp.count_ops(entry) else entry
+
+
+def _fold_sum(entry):
     expanded = sp.expand(entry)
     squares = {s: (1 - sp.cos(s.base.args[0]) ** 2) * s.base ** (s.exp - 2)
                for s in expanded.atoms(sp.Pow)
                if isinstance(s.base, sp.sin) and s.exp.is_Integer and s.exp >= 2}
-    folded = TR10i(sp.expand(expanded.xreplace(squares)))
-    return folded if sp.count_ops(folded) < sp.count_ops(entry) else entry
+    return TR10i(sp.expand(expanded.xreplace(squares)))
+
+
+class Zee(sp.Function):
+    """``z<k>``: a named intermediate result of a ``Zees`` table (see the module)."""
+
+    table = None  # its mechanics.zees.Zees table, set on each table's own subclass
+
+    @property
+    def number(self) -> int:
+        return int(self.args[0])
+
+    def _eval_derivative(self, s):
+        leaves = self.table.leaves[self.number - 1]
+        if s in leaves or not getattr(s, "is_Dummy", False):
+            return self.table.derivative(self.number, s)
+        # SymPy differentiates by a function of time through a Dummy put in its place
+        swapped = {new: old for old, new in zip(leaves, self.args[1:]) if old != new}
+        if s not in swapped:
+            return sp.S.Zero
+        return self.table.derivative(self.number, swapped[s]).xreplace({swapped[s]: s})
+
+    def _eval_subs(self, old, new):
+        """``subs`` sees through the name: the definition is substituted (a new z)."""
+        if not self.has(old):
+            return self
+        return self.table.make(self.table.definition(self.number).subs(old, new))
+
+    def _sympystr(self, printer):
+        return f"z{self.number}"
+
+    _latex = _sympystr
+
+
+def written_out(expr, memo: dict | None = None):
+    """``expr`` with every z replaced by its definition, all the way down (for consumers
+    that take one expression, such as ``lambdify``; the straight-line printers keep z's)."""
+    memo = {} if memo is None else memo
+    expr = sp.S(expr)
+    zs = expr.atoms(Zee)
+    if not zs:
+        return expr
+    for z in sorted(zs, key=lambda z: z.number):
+        if z not in memo:
+            memo[z] = written_out(z.table.final(z.number), memo)
+    return expr.xreplace({z: memo[z] for z in zs})

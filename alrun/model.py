@@ -9,6 +9,7 @@ columns as expressions.  Back ends (simulation, table, emitter) take a ``Model``
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from html import escape
 from pathlib import Path
@@ -159,6 +160,8 @@ def degree_factor(unit: str | None) -> float:
 
 def build_model(ws: Workspace, name: str, source: str) -> Model:
     """Collect the workspace's dynamics, inputs and outputs into a ``Model``."""
+    if ws.zees is not None:  # the z's are evaluated in EXPLICIT's terms, as the model is
+        ws.zees.written = ws.explicit
     coordinates = ws.coordinates()
     speeds = ws.speeds()
     kindiffs = [ws.explicit(ws.kindiffs[q.diff(TIME)]) for q in coordinates]
@@ -235,22 +238,62 @@ def _columns(ws: Workspace, states: list) -> list:
     columns = []
     for key, unit, loc in requested + ws.encoded:
         unit = unit or ws.units.get(key)
-        columns.append(Column(ws.name_of(key), unit, _output_expr(ws, key, loc),
-                              1 / degree_factor(unit)))
+        for name, expr in _entries(ws, key, loc):
+            columns.append(Column(name, unit, expr, 1 / degree_factor(unit)))
     return columns
 
 
-def _output_expr(ws: Workspace, key: str, loc) -> sp.Expr:
+def _entries(ws: Workspace, key: str, loc) -> list:
+    """(heading, expression) of one OUTPUT or ENCODE name: a scalar is one column, a
+    matrix one per entry, headed as Autolev writes its elements (``A[1,2]``, and
+    ``A[2]`` for a column)."""
+    value = _output_value(ws, key, loc)
+    name = ws.name_of(key)
+    if not isinstance(value, sp.MatrixBase):
+        return [(name, value)]
+    if value.cols == 1:
+        return [(f"{name}[{i + 1}]", ws.explicit(value[i])) for i in range(value.rows)]
+    return [(f"{name}[{i + 1},{j + 1}]", ws.explicit(value[i, j]))
+            for i in range(value.rows) for j in range(value.cols)]
+
+
+def _output_value(ws: Workspace, key: str, loc):
     if key == "t":
         return TIME
-    if key in ws.values:
-        value = ws.values[key]
-        if isinstance(value, sp.Basic) and not isinstance(value, sp.MatrixBase):
+    value = ws.expressions.get(key, ws.values.get(key))
+    if value is not None:
+        if isinstance(value, sp.MatrixBase):
+            return value
+        if isinstance(value, sp.Basic):
             return ws.explicit(value)
-        raise AlrunError(f"OUTPUT {ws.name_of(key)}: only scalars can be output", loc)
+        raise AlrunError(f"OUTPUT {ws.name_of(key)}: only scalars and matrices can be "
+                         "output", loc)
     if key in ws.symbols:
         return ws.explicit(ws.symbols[key])
     raise AlrunError(f"OUTPUT {key}: not a declared or assigned name", loc)
+
+
+#: A matrix entry's column heading: ``A[1,2]`` (or ``A[2]`` for a column).
+ENTRY = re.compile(r"^(?P<name>.+)\[(?P<i>[0-9]+)(,(?P<j>[0-9]+))?\]$")
+
+
+def matrix_layout(names: list) -> dict:
+    """{matrix name: its entries' column indices, row by row} from table headings
+    (``A[1,1], A[1,2], ...``), so a table's matrices can be rebuilt from its columns."""
+    found: dict = {}
+    for column, heading in enumerate(names):
+        match = ENTRY.match(heading)
+        if match:
+            i, j = int(match["i"]), int(match["j"] or 1)
+            found.setdefault(match["name"], {})[(i, j)] = column
+    layout = {}
+    for name, entries in found.items():
+        rows = max(i for i, _ in entries)
+        cols = max(j for _, j in entries)
+        if len(entries) == rows * cols:
+            layout[name] = [[entries[(i, j)] for j in range(1, cols + 1)]
+                            for i in range(1, rows + 1)]
+    return layout
 
 
 def settings(inputs: dict) -> dict:

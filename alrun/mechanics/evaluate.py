@@ -97,6 +97,13 @@ class Evaluator:
             raise AlrunError(message, statement.loc) from None
 
     def echo(self, name: str, value) -> None:
+        """Record a result, after the z's made since the last one (each is a result of
+        its own, numbered before the one that needed it, as in Autolev's transcript)."""
+        zees = self.ws.zees
+        if zees is not None and zees.shown < len(zees):
+            for z, definition in zees.new_since(zees.shown):
+                self.results.append(Result(self.line, z, definition))
+            zees.shown = len(zees)
         self.results.append(Result(self.line, name, value))
 
     # ---------------------------------------------------------- declarations
@@ -111,6 +118,7 @@ class Evaluator:
         if kind == "newtonian":
             ws.declare_frame(name, item.loc)
             ws.newtonian = name.lower()
+            ws.declare(name + "O", POINT, item.loc)  # its origin, fixed in it (P_NO_P>)
         elif kind == FRAME:
             ws.declare_frame(name, item.loc)
         elif kind == "body":
@@ -341,17 +349,28 @@ class Evaluator:
             self.ws.inputs[key] = (value, item.unit)
 
     def stmt_OutputStatement(self, node: st.OutputStatement) -> None:
+        """OUTPUT and ENCODE name their columns; an expression (``ke+pe``, ``zero[1]``)
+        is evaluated here and headed by its text.  Matrices become one column per entry
+        when the model is built."""
         columns = self.ws.encoded if node.extra else self.ws.outputs
         for item in node.items:
-            self.ws.spelling.setdefault(item.name.lower(), item.name)
-            columns.append((item.name.lower(), item.unit, item.loc))
+            key = item.name.lower()
+            self.ws.spelling.setdefault(key, item.name)
+            if item.expr is not None:
+                value = self.expr(item.expr)
+                if kind_of(value) not in ("scalar", "matrix"):
+                    raise AlrunError(f"OUTPUT {item.name}: a {kind_of(value)} cannot be a "
+                                     "column (output its measure numbers)", item.loc)
+                self.ws.expressions[key] = value
+            columns.append((key, item.unit, item.loc))
 
     def stmt_CodeStatement(self, node: st.CodeStatement) -> None:
         """CODE DYNAMICS() / ODE() name the program; CODE ALGEBRAIC(EQN, x, y) and
         NONLINEAR(EQN, x, y) also give the equations (= 0) and the unknowns to solve for."""
         self.ws.code = (node.kind, node.filename, node.options, node.loc)
-        if node.kind not in ("algebraic", "nonlinear"):
-            return
+        if node.kind not in ("algebraic", "nonlinear") or (node.kind == "algebraic"
+                                                          and not node.args):
+            return  # CODE ALGEBRAIC() alone: evaluate the OUTPUT and ENCODE quantities
         if len(node.args) < 2:
             raise AlrunError(f"CODE {node.kind.upper()}(EQN, x, ...) needs the equations and "
                              "the unknowns", node.loc)
@@ -402,7 +421,9 @@ class Evaluator:
                 raise AlrunError(
                     f"{node.name}{chr(39) * node.primes}: a prime needs a variable", node.loc
                 )
-            return ws.kinematic(symbol.diff(TIME, node.primes))
+            rate = ws.kinematic(symbol.diff(TIME, node.primes))
+            return ws.solutions.get(rate, rate)  # SOLVE(ZERO, u') defines u'
+
         if key in ws.values:
             return ws.values[key]
         if key in ws.symbols:
@@ -600,6 +621,13 @@ class Evaluator:
             raise AlrunError("expected the name of a frame", node.loc)
         self.ws.frame(node.name, node.loc)
         return node.name.lower()
+
+    def variable_arg(self, node: st.Node):
+        """A declared variable (a function of time) named as an argument."""
+        value = self.expr(node) if isinstance(node, st.Name) and not node.primes else None
+        if value is None or not self.ws.kinds.get(node.name.lower()) in (VARIABLE, MOTION):
+            raise AlrunError("expected the name of a variable", node.loc)
+        return self.ws.symbols[node.name.lower()]
 
     def point_arg(self, node: st.Node) -> str:
         if not isinstance(node, st.Name):

@@ -1,0 +1,263 @@
+"""AUTOZ: intermediate results named ``z1, z2, ...``, kept in order, as Autolev does.
+
+With ``AUTOZ ON`` the big steps (CONSTRAIN, FR(), FRSTAR(), KANE(), SOLVE, D()) break
+their results into named intermediates, so that expressions stay sums of products of a
+few names however large the system: Whipple's bicycle takes thousands of them where the
+written-out equations would not fit in memory.
+
+A ``z`` is a SymPy function application ``z(k, leaf, ...)`` whose first argument is its
+number and whose other arguments are the symbols and functions of time its definition
+depends on (so SymPy's quick "does not depend on x" checks stay right).  Its derivative
+by anything is a new ``z`` found by the chain rule through the definitions, computed
+in numbering order (no deep recursion) and remembered, so differentiating a result
+costs time in proportion to the number of z's it depends on, not to its written-out
+size.  The back ends (``backends/lower.py``, ``backends/linearize.py``) evaluate each z once,
+in numbering order.
+"""
+
+from __future__ import annotations
+
+import random
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+
+from ..algebra import Zee
+
+
+class Zees:
+    """The ordered table of a workspace's z's."""
+
+    def __init__(self, rates=None):
+        self.Z = type("z", (Zee,), {"table": self})
+        self.definitions: list = []  # z_k's definition at index k - 1
+        self.leaves: list = []  # the leaves each definition depends on
+        self.children: list = []  # the numbers of the z's each definition names
+        self._by_definition: dict = {}
+        self._derivatives: dict = {}  # (k, variable) -> derivative
+        self.rates = rates or (lambda e: e)  # q' -> u, applied to time derivatives
+        self.written = lambda e: e  # EXPLICIT, for evaluation (set by the model)
+        self._finals: dict = {}
+        self.shown = 0  # how many z's have been echoed
+
+    def __len__(self) -> int:
+        return len(self.definitions)
+
+    def definition(self, k: int):
+        return self.definitions[k - 1]
+
+    def final(self, k: int):
+        """z_k's definition for evaluation: with ``written`` applied (EXPLICIT: assigned
+        variables and specified quantities by their expressions), remembered."""
+        if k not in self._finals:
+            self._finals[k] = self.written(self.definitions[k - 1])
+        return self._finals[k]
+
+    def make(self, definition):
+        """The z defined by ``definition`` (the same z for the same definition); numbers
+        and single names are not worth a name and are returned as they are."""
+        definition = sp.S(definition)
+        if definition.is_Atom or isinstance(definition, (Zee, AppliedUndef)) or (
+                definition.is_Mul and len(definition.args) == 2 and definition.args[0] == -1
+                and isinstance(definition.args[1], Zee)):
+            return definition
+        found = self._by_definition.get(definition)
+        if found is not None:
+            return found
+        leaves, children = _names(definition)
+        leaves = tuple(sorted(leaves, key=str))
+        self.definitions.append(definition)
+        self.leaves.append(leaves)
+        self.children.append(tuple(children))
+        z = self.Z(sp.Integer(len(self.definitions)), *leaves)
+        self._by_definition[definition] = z
+        return z
+
+    def zify(self, expr):
+        """``expr`` with every sum and every function call named, bottom up: what is
+        left is a product of names (or a single name)."""
+        memo: dict = {}
+
+        def walk(e):
+            if e.is_Atom or isinstance(e, (Zee, AppliedUndef, sp.Derivative)):
+                return e
+            found = memo.get(e)
+            if found is None:
+                args = [walk(a) for a in e.args]
+                same = all(a is b for a, b in zip(args, e.args))
+                rebuilt = e if same else e.func(*args)
+                named = rebuilt.is_Add or rebuilt.is_Function or (
+                    rebuilt.is_Pow and not rebuilt.exp.is_Integer)
+                found = memo[e] = self.make(rebuilt) if named else rebuilt
+            return found
+
+        return walk(sp.S(expr))
+
+    def derivative(self, k: int, variable):
+        """``d z_k / d variable`` by the chain rule, every z it depends on first."""
+        key = (k, variable)
+        if key in self._derivatives:
+            return self._derivatives[key]
+        for j in sorted(self.depends(k)):
+            if (j, variable) not in self._derivatives:
+                self._derivatives[(j, variable)] = self._derivative_of(j, variable)
+        return self._derivatives[key]
+
+    def _derivative_of(self, k: int, variable):
+        """One step of the chain rule, forward through z_k's definition: each name's
+        rate is 1 (the variable), its derivative z (a z, already found), its time
+        derivative (by time, then the kinematical equations) or 0."""
+        leaves = self.leaves[k - 1]
+        if variable not in leaves and not any(
+                getattr(variable, "free_symbols", set()) & getattr(leaf, "free_symbols", set())
+                for leaf in leaves):
+            return sp.S.Zero
+        timed = variable.is_Symbol and variable.name == "t"
+
+        def rate(name):
+            if isinstance(name, Zee):
+                return self._derivatives[(name.number, variable)]
+            if name == variable:
+                return sp.S.One
+            if timed and isinstance(name, (AppliedUndef, sp.Derivative)):
+                return name.diff(variable)
+            return sp.S.Zero
+
+        value = forward(self.definitions[k - 1], rate, {})
+        return self.zify(self.rates(value) if timed else value)
+
+    def depends(self, k: int) -> set:
+        """The numbers of z_k and of every z its definition reaches."""
+        seen, stack = set(), [k]
+        while stack:
+            j = stack.pop()
+            if j in seen:
+                continue
+            seen.add(j)
+            stack.extend(c for c in self.children[j - 1] if c not in seen)
+        return seen
+
+    def new_since(self, start: int) -> list:
+        """``(name, definition)`` of every z made after the first ``start``."""
+        return [(f"z{k}", self.definitions[k - 1]) for k in range(start + 1, len(self) + 1)]
+
+    # ------------------------------------------------------------- numbers
+    def sample(self, expr, point: dict) -> float:
+        """``expr``'s value where each leaf has the value ``point`` gives it (a fresh one
+        from a fixed seed if none), for choosing pivots; remembered per point."""
+        cache = point.setdefault("_zees", {})
+
+        def value(e):
+            zs = sorted(e.atoms(Zee), key=lambda z: z.number)
+            mapping = {z: _number(zvalue(z.number)) for z in zs}
+            for leaf in _leaves(e):
+                if leaf not in point:
+                    seeded = random.Random(str(leaf))
+                    point[leaf] = seeded.uniform(0.3, 1.3)
+                mapping[leaf] = sp.Float(point[leaf])
+            return complex(sp.S(e).xreplace(mapping).evalf())
+
+        def zvalue(k):
+            if k not in cache:
+                for j in sorted(self.depends(k)):
+                    if j not in cache:
+                        cache[j] = value(self.definitions[j - 1])
+            return cache[k]
+
+        return abs(value(expr))
+
+    def solve(self, matrix: sp.Matrix, rhs: sp.Matrix, points: list) -> sp.Matrix:
+        """``matrix^-1 rhs`` by Gauss-Jordan elimination, every new entry named.
+
+        No symbolic determinant: each pivot is the entry of its column largest at the
+        sample ``points`` (the smaller of its sizes there), so a pivot that vanishes at
+        the usual zero configuration is avoided.  Raises ``ZeroDivisionError`` when no
+        entry of a column is non-zero.
+        """
+        n = matrix.rows
+        rows = [[self.zify(matrix[r, c]) for c in range(n)]
+                + [self.zify(rhs[r, c]) for c in range(rhs.cols)] for r in range(n)]
+        width = n + rhs.cols
+        for col in range(n):
+            scores = [(min(sizes), sizes[0], r) for r in range(col, n) if rows[r][col] != 0
+                      for sizes in [[self.sample(rows[r][col], p) for p in points]]]
+            best = max(scores, default=(0.0, 0.0, None))
+            if best[0] < 1e-12:  # zero at some point: the largest at the generic one
+                best = max(scores, key=lambda s: s[1], default=best)
+            if best[1] < 1e-12:
+                raise ZeroDivisionError(col)
+            rows[col], rows[best[2]] = rows[best[2]], rows[col]
+            pivot = rows[col][col]
+            rows[col] = [sp.S.Zero] * (col + 1) + [
+                self.zify(rows[col][j] / pivot) if rows[col][j] != 0 else sp.S.Zero
+                for j in range(col + 1, width)]
+            for r in range(n):
+                factor = rows[r][col]
+                if r == col or factor == 0:
+                    continue
+                rows[r] = [sp.S.Zero] * (col + 1) + [
+                    self.zify(rows[r][j] - factor * rows[col][j])
+                    if rows[col][j] != 0 else rows[r][j] for j in range(col + 1, width)]
+        return sp.Matrix([row[n:] for row in rows])
+
+
+def forward(e, rate, memo: dict):
+    """``d e`` by forward differentiation: ``rate(name)`` is each name's derivative
+    (names: symbols, functions of time, their derivatives, z's).  Linear in the size of
+    ``e``, where SymPy's ``diff`` by a function of time substitutes and searches first."""
+    found = memo.get(e)
+    if found is not None:
+        return found
+    if e.is_Number or e.is_NumberSymbol:
+        d = sp.S.Zero
+    elif e.is_Symbol or isinstance(e, (Zee, AppliedUndef, sp.Derivative)):
+        d = rate(e)
+    elif e.is_Add:
+        d = sp.Add(*[forward(a, rate, memo) for a in e.args])
+    elif e.is_Mul:
+        parts = [forward(a, rate, memo) for a in e.args]
+        d = sp.Add(*[sp.Mul(*e.args[:i], p, *e.args[i + 1:])
+                     for i, p in enumerate(parts) if p != 0])
+    elif e.is_Pow:
+        base, exponent = e.args
+        d_base, d_exponent = forward(base, rate, memo), forward(exponent, rate, memo)
+        d = sp.S.Zero
+        if d_base != 0:
+            d += exponent * base ** (exponent - 1) * d_base
+        if d_exponent != 0:
+            d += e * sp.log(base) * d_exponent
+    elif e.is_Function:
+        parts = [forward(a, rate, memo) for a in e.args]
+        d = sp.Add(*[e.fdiff(i + 1) * p for i, p in enumerate(parts) if p != 0])
+    else:
+        raise TypeError(f"cannot differentiate {type(e).__name__} through z's")
+    memo[e] = d
+    return d
+
+
+def _leaves(expr) -> set:
+    """The symbols and functions of time (not z's) that ``expr`` depends on."""
+    return _names(expr)[0]
+
+
+def _names(expr) -> tuple[set, set]:
+    """``expr``'s leaves (symbols, functions of time) and the numbers of its z's; a z's
+    own leaves are taken from its arguments, without walking its definition."""
+    found, children, stack, seen = set(), set(), [sp.S(expr)], set()
+    while stack:
+        e = stack.pop()
+        if e in seen:
+            continue
+        seen.add(e)
+        if isinstance(e, Zee):
+            found.update(e.args[1:])
+            children.add(e.number)
+        elif isinstance(e, AppliedUndef) or (e.is_Symbol and e.name != "t"):
+            found.add(e)
+        elif not e.is_Atom:
+            stack.extend(e.args)
+    return found, children
+
+
+def _number(value: complex):
+    return sp.Float(value.real) + sp.I * sp.Float(value.imag) if value.imag else sp.Float(value.real)

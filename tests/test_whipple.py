@@ -1,0 +1,67 @@
+"""Whipple's bicycle (J. Moore's Whipple.al, AUTOZ ON, nonholonomic, linearized by its own
+``aMat[i,j] = D(qi', qj)``) against Meijaard et al. (2007), Table 2."""
+
+import numpy as np
+import pytest
+from conftest import ROOT
+from scipy.optimize import brentq
+
+from alrun import api
+from alrun.backends.linearize import evaluate, linearize
+
+WHIPPLE = ROOT.parent / "shared" / "corpus-real" / "autolevtoolkit" / "Whipple.al"
+#: Roll, steer, roll rate, steer rate: aMat's rows and columns 4, 7, 9, 11 (1-based).
+REDUCED = [3, 6, 8, 10]
+#: Meijaard et al. (2007), Table 2, v = 5 m/s.
+AT_FIVE = [-14.07838969279820, -0.77534188219585 + 4.46486771378823j,
+           -0.77534188219585 - 4.46486771378823j, -0.32286642900409]
+WEAVE, CAPSIZE = 4.29238253634111, 6.02426201538837
+
+
+@pytest.fixture(scope="module")
+def whipple():
+    if not WHIPPLE.exists():
+        pytest.skip(f"Whipple.al is not in {WHIPPLE.parent} (the shared real corpus)")
+    return api.load(WHIPPLE)
+
+
+def reduced_eigenvalues(model, amat, v):
+    values = {"v": v, "u6": -v / 0.3}
+    a = evaluate(model, list(amat), values).real.reshape(amat.shape)
+    return np.linalg.eigvals(a[np.ix_(REDUCED, REDUCED)])
+
+
+def test_whipple_eigenvalues_at_five_metres_per_second(whipple):
+    amat = whipple.workspace.values["amat"]
+    assert amat.shape == (11, 11)
+    found = sorted(reduced_eigenvalues(whipple, amat, 5.0), key=lambda z: (z.real, z.imag))
+    expected = sorted(AT_FIVE, key=lambda z: (z.real, z.imag))
+    assert np.allclose(found, expected, rtol=0, atol=1e-10)
+
+
+def test_whipple_weave_and_capsize_speeds(whipple):
+    amat = whipple.workspace.values["amat"]
+
+    def weave(v):  # the real part of the oscillating pair
+        e = reduced_eigenvalues(whipple, amat, v)
+        return max(z.real for z in e if abs(z.imag) > 1e-9)
+
+    def capsize(v):  # the real eigenvalue nearest zero
+        e = reduced_eigenvalues(whipple, amat, v)
+        return max(z.real for z in e if abs(z.imag) < 1e-9)
+
+    assert abs(brentq(weave, 3.0, 5.0, xtol=1e-13) - WEAVE) < 1e-8
+    assert abs(brentq(capsize, 5.5, 6.5, xtol=1e-13) - CAPSIZE) < 1e-8
+
+
+def test_linearize_api_agrees_with_the_scripts_own_amat(whipple):
+    """The complex-step A of ``linearize`` is the script's ``D(q', q)`` matrix."""
+    amat = whipple.workspace.values["amat"]
+    values = {"v": 5.0, "u6": -5.0 / 0.3}
+    script = evaluate(whipple, list(amat), values).real.reshape(amat.shape)
+    linear = linearize(whipple, values, inputs=["Tphi", "Tdelta"])
+    assert linear.states == ["q1", "q2", "q3", "q4", "q5", "q6", "q7", "q8", "u4", "u6", "u7"]
+    assert np.allclose(linear.A, script, rtol=1e-9, atol=1e-9)
+    bmat = whipple.workspace.values["bmat"]
+    b = evaluate(whipple, list(bmat), values).real.reshape(bmat.shape)
+    assert np.allclose(linear.B, b, rtol=1e-9, atol=1e-9)
