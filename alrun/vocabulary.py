@@ -35,7 +35,7 @@ STATEMENT_WORDS = frozenset(re.findall(r"\w+", """
 
 #: The names of ``AUTOLEV_NAMES`` that the evaluator has no handler for yet.
 UNSUPPORTED = frozenset(re.findall(r"\w+", """
-    animate check display getcoef jacobian kindiffs list max min nicheck nint plot print
+    animate check display getcoef jacobian list max min nicheck nint plot print
     recall record run spline zee
 """))
 

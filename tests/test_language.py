@@ -127,8 +127,10 @@ def test_dircos_space_fixed_and_euler_parameters():
     def r(axis, q):  # the rotation of a frame about its axis: the transpose of SymPy's
         return {1: sp.rot_axis1, 2: sp.rot_axis2, 3: sp.rot_axis3}[axis](q).T
     assert same(dcm, r(3, q3) * r(2, q2) * r(1, q1))
-    half = value("NEWTONIAN N\nFRAMES A\nDIRCOS(N, A, EULER, 0, 0, 0, 1)", "N_A")
-    assert half == sp.diag(-1, -1, 1)  # e3 = 1: half a turn about N3
+    # Autolev's e4 is the scalar part: (0, 0, 0, 1) is no turn, e3 = 1 half a turn about N3
+    assert value("NEWTONIAN N\nFRAMES A\nDIRCOS(N, A, EULER, 0, 0, 0, 1)", "N_A") == sp.eye(3)
+    half = value("NEWTONIAN N\nFRAMES A\nDIRCOS(N, A, EULER, 0, 0, 1, 0)", "N_A")
+    assert half == sp.diag(-1, -1, 1)
 
 
 def test_a_dcm_assigned_directly_orients_the_frames():
@@ -437,7 +439,7 @@ def test_input_units_convert_degrees_only():
 
 # --------------------------------------------------------------- refusals
 @pytest.mark.parametrize("text, name", [
-    ("KINDIFFS(A, B, BODY123, Q1, Q2, Q3, U1, U2, U3)", "KINDIFFS"),
+    ("SPLINE(X)", "SPLINE"),
     ("Auxiliary U3'", "AUXILIARY"), ("ZEE(X)", "ZEE"),
 ])
 def test_unsupported_commands_are_refused_by_name_with_their_line(text, name):

@@ -220,23 +220,47 @@ def _names(ev, nodes) -> list:
 
 def _solve(ev, node):
     """``SOLVE(EQN, x, y)``: solve ``EQN = 0`` for x, y; echo each and keep them for
-    RHS().  ``SOLVE(ZERO, u1', u2')`` solves Kane's equations for the accelerations."""
+    RHS().  ``SOLVE(ZERO, u1', u2')`` solves Kane's equations for the accelerations, and
+    from then on ``u1'`` reads as its solution (Autolev's ``D(u1', q1)`` differentiates
+    it).  The unknowns may be given as a matrix (``SOLVE(EQN, [x, y])``)."""
     if len(node.args) < 2:
         raise AlrunError("SOLVE needs equations and what to solve for: SOLVE(EQN, x, y)",
                          node.loc)
     equations = ev.expr(node.args[0])
     rows = list(equations) if kind_of(equations) == "matrix" else [equations]
-    unknowns = [ev.expr(a) for a in node.args[1:]]
+    unknowns, places = [], []
+    for arg in node.args[1:]:
+        value = ev.expr(arg)
+        entries = list(value) if kind_of(value) == "matrix" else [value]
+        unknowns += entries
+        places += [arg] * len(entries)
+    found = _solve_rows(rows, unknowns, node.loc)
+    for unknown, arg in zip(unknowns, places):
+        if unknown not in found:
+            raise AlrunError("SOLVE could not solve for this one", arg.loc)
+        value = found[unknown]
+        ev.ws.solutions[unknown] = value
+        ev.echo(ev.ws.printed_name(unknown), value)
+
+
+def _solve_rows(rows, unknowns, loc) -> dict:
+    """Equations linear in the unknowns (Kane's equations in the accelerations, any
+    size) are solved by elimination with no simplification, which is what keeps big
+    models fast; only the others go to SymPy's general ``solve``."""
+    if len(rows) == len(unknowns):
+        matrix = sp.Matrix(rows)
+        coefficients = matrix.jacobian(unknowns)
+        if not coefficients.has(*unknowns):
+            rest = matrix.xreplace({u: 0 for u in unknowns})
+            try:
+                solution = coefficients.LUsolve(-rest)
+            except ValueError:
+                raise AlrunError("SOLVE: the equations do not fix the unknowns", loc) from None
+            return dict(zip(unknowns, solution))
     found = sp.solve(rows, unknowns, dict=True)
     if not found:
-        raise AlrunError("SOLVE found no solution", node.loc)
-    for unknown, arg in zip(unknowns, node.args[1:]):
-        if unknown not in found[0]:
-            raise AlrunError("SOLVE could not solve for this one", arg.loc)
-        value = sp.simplify(found[0][unknown])
-        ev.ws.solutions[unknown] = value
-        name = arg.name + "'" * arg.primes if isinstance(arg, st.Name) else str(unknown)
-        ev.echo(name, value)
+        raise AlrunError("SOLVE found no solution", loc)
+    return {u: sp.simplify(v) for u, v in found[0].items()}
 
 
 def _eig_statement(ev, node):
@@ -269,6 +293,20 @@ def _dircos(ev, node):
     angles = [ev.expr(a) if euler else ev.angle(a) for a in node.args[3:]]
     dcm = kin.dircos(ev.ws, first, second, node.args[2].name.lower(), angles, node.loc)
     ev.echo(f"{ev.ws.name_of(first)}_{ev.ws.name_of(second)}", sp.ImmutableMatrix(dcm))
+
+
+def _kindiffs(ev, node):
+    """``KINDIFFS(N, B, EULER, e1, e2, e3, e4)`` (or BODY123 ... SPACE321 and three
+    angles): set and echo each variable's rate from ``W_B_N>``'s measures in B."""
+    if len(node.args) < 4 or not isinstance(node.args[2], st.Name):
+        raise AlrunError("KINDIFFS(N, B, EULER, e1, e2, e3, e4) needs two frames, a sequence "
+                         "and the variables", node.loc)
+    frame, body = ev.frame_arg(node.args[0]), ev.frame_arg(node.args[1])
+    variables = [ev.variable_arg(a) for a in node.args[3:]]
+    rates = kin.kindiffs(ev.ws, frame, body, node.args[2].name.lower(), variables, node.loc)
+    for arg, variable, rate in zip(node.args[3:], variables, rates):
+        ev._set_kindiff(variable.diff(TIME), rate)
+        ev.echo(arg.name + "'", rate)
 
 
 # ---------------------------------------------------------------- functions
@@ -364,7 +402,7 @@ def _momentum(ev, node):
 COMMANDS = {
     **CORE_COMMANDS, "constrain": _constrain, "solve": _solve, "eig": _eig_statement,
     "angvel": _angvel,
-    "dircos": _dircos, "v1pt": _two_points(kin.v1pt), "a1pt": _two_points(kin.a1pt),
+    "dircos": _dircos, "kindiffs": _kindiffs, "v1pt": _two_points(kin.v1pt), "a1pt": _two_points(kin.a1pt),
 }
 
 FUNCTIONS = {

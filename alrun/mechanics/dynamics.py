@@ -107,7 +107,7 @@ def fr(ws: Workspace, loc=None) -> sp.Matrix:
     loads = [(kin.velocity(ws, p, n, loc), f) for p, f in ws.forces.items()]
     loads += [(kin.angular_velocity(ws, b, n, loc), t) for b, t in ws.torques.items()]
     for velocity, load in loads:
-        load = _known(ws, load)
+        load = ws.explicit(load, keep_specified=True)
         for r, partial in enumerate(_derivatives(ws, _known(ws, velocity), speeds, frame)):
             total[r] += dot(partial, load)
     return sp.Matrix(total)

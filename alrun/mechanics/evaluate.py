@@ -370,7 +370,9 @@ class Evaluator:
                 raise AlrunError(
                     f"{node.name}{chr(39) * node.primes}: a prime needs a variable", node.loc
                 )
-            return ws.kinematic(symbol.diff(TIME, node.primes))
+            rate = ws.kinematic(symbol.diff(TIME, node.primes))
+            return ws.solutions.get(rate, rate)  # SOLVE(ZERO, u') defines u'
+
         if key in ws.values:
             return ws.values[key]
         if key in ws.symbols:
@@ -539,6 +541,13 @@ class Evaluator:
             raise AlrunError("expected the name of a frame", node.loc)
         self.ws.frame(node.name, node.loc)
         return node.name.lower()
+
+    def variable_arg(self, node: st.Node):
+        """A declared variable (a function of time) named as an argument."""
+        value = self.expr(node) if isinstance(node, st.Name) and not node.primes else None
+        if value is None or not self.ws.kinds.get(node.name.lower()) in (VARIABLE, MOTION):
+            raise AlrunError("expected the name of a variable", node.loc)
+        return self.ws.symbols[node.name.lower()]
 
     def point_arg(self, node: st.Node) -> str:
         if not isinstance(node, st.Name):

@@ -11,11 +11,14 @@ from __future__ import annotations
 import itertools
 from collections import deque
 
-from sympy.physics.vector import Vector
+import sympy as sp
+from sympy.physics.vector import ReferenceFrame, Vector, dynamicsymbols
 
 from ..errors import AlrunError
 from .frames import cross
 from .workspace import Workspace
+
+TIME = dynamicsymbols._t
 
 
 def simprot(ws: Workspace, first: str, second: str, axis, angle, loc=None):
@@ -156,9 +159,9 @@ def dircos(ws: Workspace, first: str, second: str, sequence: str, angles, loc=No
     f, g = ws.frame(first, loc), ws.frame(second, loc)
     if sequence == "euler":
         if len(angles) != 4:
-            raise AlrunError("DIRCOS(F, G, EULER, e0, e1, e2, e3) needs four Euler parameters", loc)
-        g.orient_quaternion(f, angles)
-    elif sequence in SEQUENCES:
+            raise AlrunError("DIRCOS(F, G, EULER, e1, e2, e3, e4) needs four Euler parameters", loc)
+        return set_dcm(ws, first, second, euler_dcm(*angles), loc)
+    if sequence in SEQUENCES:
         if len(angles) != 3:
             raise AlrunError(f"DIRCOS with {sequence.upper()} needs three angles", loc)
         kind, order = SEQUENCES[sequence]
@@ -168,6 +171,20 @@ def dircos(ws: Workspace, first: str, second: str, sequence: str, angles, loc=No
         raise AlrunError(f"DIRCOS: unknown sequence {sequence.upper()} "
                          "(BODY123 ... SPACE321 or EULER)", loc)
     return f.dcm(g)
+
+
+def euler_dcm(e1, e2, e3, e4):
+    """Autolev's direction cosines of Euler parameters, e4 the scalar part (checked
+    against TwinDisksReduced.all, results 22-31): ``F_G[i, j] = fi> . gj>``.
+
+    The diagonal is written ``1 - 2*e2^2 - 2*e3^2`` (not SymPy's ``e4^2 + e1^2 - e2^2
+    - e3^2``): the two agree only on the unit sphere, and Autolev's table follows this one.
+    """
+    return sp.Matrix([
+        [1 - 2 * e2**2 - 2 * e3**2, 2 * (e1 * e2 - e3 * e4), 2 * (e1 * e3 + e2 * e4)],
+        [2 * (e1 * e2 + e3 * e4), 1 - 2 * e1**2 - 2 * e3**2, 2 * (e2 * e3 - e1 * e4)],
+        [2 * (e1 * e3 - e2 * e4), 2 * (e1 * e4 + e2 * e3), 1 - 2 * e1**2 - 2 * e2**2],
+    ])
 
 
 def set_dcm(ws: Workspace, first: str, second: str, matrix, loc=None):
@@ -198,3 +215,54 @@ def a1pt(ws: Workspace, frame: str, body: str, p: str, q: str, loc=None) -> Vect
          + (angular_acceleration(ws, body, frame, loc) ^ r) + (omega ^ (omega ^ r)))
     ws.accelerations[(q, frame)] = a
     return a
+
+
+def euler_rates(e1, e2, e3, e4, w1, w2, w3):
+    """Autolev's KINDIFFS for Euler parameters (e4 the scalar part), with ``wi`` the
+    measures of ``W_B_N>`` in B: ``e1' = (e4*w1 - e3*w2 + e2*w3)/2`` and so on."""
+    half = sp.Rational(1, 2)
+    return [half * (e4 * w1 - e3 * w2 + e2 * w3), half * (e3 * w1 + e4 * w2 - e1 * w3),
+            half * (-e2 * w1 + e1 * w2 + e4 * w3), -half * (e1 * w1 + e2 * w2 + e3 * w3)]
+
+
+def angle_rates(sequence: str, angles, w):
+    """KINDIFFS for three angles: the rates that give ``W_B_N>`` the measures ``w`` in B,
+    found by solving the angular velocity the rotation sequence implies (computed on
+    two scratch frames) for the angles' derivatives."""
+    kind, order = SEQUENCES[sequence]
+    parent, child = ReferenceFrame("kindiffs_n"), ReferenceFrame("kindiffs_b")
+    method = child.orient_body_fixed if kind == "body" else child.orient_space_fixed
+    method(parent, angles, order)
+    omega = child.ang_vel_in(parent)
+    rates = [a.diff(TIME) for a in angles]
+    equations = [(omega & axis) - wi for axis, wi in zip((child.x, child.y, child.z), w)]
+    solution = sp.solve(equations, rates, dict=True)
+    if not solution:
+        raise ValueError("singular sequence")
+    return [sp.trigsimp(solution[0][r]) for r in rates]
+
+
+def kindiffs(ws: Workspace, frame: str, body: str, sequence: str, variables, loc=None):
+    """``KINDIFFS(N, B, EULER|BODY123|..., q1, ...)``: the kinematical differential
+    equations of B's orientation variables in N, in terms of the measures of the
+    angular velocity ``W_B_N>`` in B (which the script has given in its speeds).
+    Returns the rates, one per variable, in order."""
+    b = ws.frame(body, loc)
+    omega = angular_velocity(ws, body, frame, loc)
+    w = [ws.kinematic(omega & axis) for axis in (b.x, b.y, b.z)]
+    rates = {v.diff(TIME) for v in variables}
+    if any(wi.has(*rates) for wi in w):
+        raise AlrunError(f"KINDIFFS needs W_{ws.name_of(body)}_{ws.name_of(frame)}> in terms "
+                         "of speeds: assign it first", loc)
+    if sequence == "euler":
+        if len(variables) != 4:
+            raise AlrunError("KINDIFFS(N, B, EULER, e1, e2, e3, e4) needs four Euler "
+                             "parameters", loc)
+        return euler_rates(*variables, *w)
+    if sequence not in SEQUENCES or len(variables) != 3:
+        raise AlrunError("KINDIFFS(N, B, BODY123 ... SPACE321, q1, q2, q3) or "
+                         "KINDIFFS(N, B, EULER, e1, e2, e3, e4)", loc)
+    try:
+        return angle_rates(sequence, variables, w)
+    except ValueError:
+        raise AlrunError(f"KINDIFFS: {sequence.upper()} has no rates here", loc) from None

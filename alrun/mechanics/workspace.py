@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 from sympy.physics.vector import ReferenceFrame, dynamicsymbols
 
 from ..errors import AlrunError
@@ -199,6 +200,16 @@ class Workspace:
     def name_of(self, key: str) -> str:
         return self.spelling.get(key, key)
 
+    def printed_name(self, value) -> str:
+        """A variable or its derivative as the script spells it (``u1'``); else its text."""
+        order = 0
+        if isinstance(value, sp.Derivative) and set(value.variables) == {TIME}:
+            order, value = len(value.variables), value.expr
+        if isinstance(value, (AppliedUndef, sp.Symbol)):
+            name = value.func.__name__ if isinstance(value, AppliedUndef) else value.name
+            return self.name_of(name.lower()) + "'" * order
+        return str(value) + "'" * order
+
     def vector_name(self, prefix: str, *keys: str) -> str:
         """The echoed name of a reserved vector: ``V_BO_A>``."""
         return "_".join([prefix.upper(), *(self.name_of(k) for k in keys)]) + ">"
@@ -212,13 +223,17 @@ class Workspace:
             expr = expr.xreplace(self.dependent)
         return expr
 
-    def explicit(self, expr):
+    def explicit(self, expr, keep_specified: bool = False):
         """``EXPLICIT``: replace every variable the script assigned (``X = 2*Z``) by its
-        expression, and its derivatives by theirs, until none is left."""
+        expression, and its derivatives by theirs, until none is left.  With
+        ``keep_specified``, a SPECIFIED quantity stays a name (Autolev's FR() keeps
+        ``torque`` in the equations; its program computes it at each step)."""
         if not self.definitions:
             return self.kinematic(expr)
         mapping = {}
         for symbol, value in self.definitions.items():
+            if keep_specified and self.kinds.get(str(symbol.func).lower()) == SPECIFIED:
+                continue
             for order in (2, 1):
                 mapping[symbol.diff(TIME, order)] = self.kinematic(value.diff(TIME, order))
             mapping[symbol] = value
