@@ -157,19 +157,36 @@ def _columns(ws: Workspace, states: list) -> list:
     columns = []
     for key, unit, loc in requested + ws.encoded:
         unit = unit or ws.units.get(key)
-        columns.append(Column(ws.name_of(key), unit, _output_expr(ws, key, loc),
-                              1 / degree_factor(unit)))
+        for name, expr in _entries(ws, key, loc):
+            columns.append(Column(name, unit, expr, 1 / degree_factor(unit)))
     return columns
 
 
-def _output_expr(ws: Workspace, key: str, loc) -> sp.Expr:
+def _entries(ws: Workspace, key: str, loc) -> list:
+    """(heading, expression) of one OUTPUT or ENCODE name: a scalar is one column, a
+    matrix one per entry, headed as Autolev writes its elements (``A[1,2]``, and
+    ``A[2]`` for a column)."""
+    value = _output_value(ws, key, loc)
+    name = ws.name_of(key)
+    if not isinstance(value, sp.MatrixBase):
+        return [(name, value)]
+    if value.cols == 1:
+        return [(f"{name}[{i + 1}]", ws.explicit(value[i])) for i in range(value.rows)]
+    return [(f"{name}[{i + 1},{j + 1}]", ws.explicit(value[i, j]))
+            for i in range(value.rows) for j in range(value.cols)]
+
+
+def _output_value(ws: Workspace, key: str, loc):
     if key == "t":
         return TIME
-    if key in ws.values:
-        value = ws.values[key]
-        if isinstance(value, sp.Basic) and not isinstance(value, sp.MatrixBase):
+    value = ws.expressions.get(key, ws.values.get(key))
+    if value is not None:
+        if isinstance(value, sp.MatrixBase):
+            return value
+        if isinstance(value, sp.Basic):
             return ws.explicit(value)
-        raise AlrunError(f"OUTPUT {ws.name_of(key)}: only scalars can be output", loc)
+        raise AlrunError(f"OUTPUT {ws.name_of(key)}: only scalars and matrices can be "
+                         "output", loc)
     if key in ws.symbols:
         return ws.explicit(ws.symbols[key])
     raise AlrunError(f"OUTPUT {key}: not a declared or assigned name", loc)

@@ -158,9 +158,50 @@ class InputStatement(Node):
 
 @dataclass
 class OutputItem(Node):
+    """An OUTPUT or ENCODE item: a name (``q1'``) or any expression (``ke+pe``),
+    headed by ``name``, its text as written (spaces dropped)."""
+
     name: str
     primes: int
     unit: str | None
+    expr: Node | None = None  # None for a plain name
+
+
+#: Binding strength of each operator, for writing an expression back as text.
+PRECEDENCE = {"+": 1, "-": 1, "*": 2, "/": 2, "^": 4}
+
+
+def text_of(node: Node, outer: int = 0) -> str:
+    """An expression written back in Autolev's notation, with only the brackets it
+    needs: ``ke + pe`` -> ``ke+pe``, ``DOT(a>, b>)`` -> ``DOT(a>,b>)``."""
+    if isinstance(node, Number):
+        return node.text
+    if isinstance(node, Name):
+        return node.name + "'" * node.primes
+    if isinstance(node, VectorName):
+        return node.name + ">"
+    if isinstance(node, DyadicName):
+        return node.name + ">>"
+    if isinstance(node, (Call, Index)):
+        head, close = (node.name + "(", ")") if isinstance(node, Call) else \
+            (text_of(node.base, 5) + "[", "]")
+        return head + ",".join(text_of(a) for a in node.args) + close
+    if isinstance(node, Span):
+        return f"{text_of(node.low)}:{text_of(node.high)}"
+    if isinstance(node, Equation):
+        return f"{text_of(node.left)}={text_of(node.right)}"
+    if isinstance(node, Matrix):
+        return "[" + ";".join(",".join(text_of(e) for e in row) for row in node.rows) + "]"
+    if isinstance(node, Neg):
+        return _bracket("-" + text_of(node.operand, 3), 3, outer)
+    own = PRECEDENCE[node.op]
+    left = text_of(node.left, own + (node.op == "^"))
+    right = text_of(node.right, own + (node.op in "-/"))
+    return _bracket(f"{left}{node.op}{right}", own, outer)
+
+
+def _bracket(text: str, own: int, outer: int) -> str:
+    return f"({text})" if own < outer else text
 
 
 @dataclass

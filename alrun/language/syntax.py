@@ -176,11 +176,10 @@ class Build(Transformer):
     def input_stmt(self, keyword, *items):
         return st.InputStatement(self._loc(keyword), list(items))
 
-    def output_item(self, tok, *rest):
-        primes = 0
-        if rest and isinstance(rest[0], Token):
-            primes, rest = len(rest[0]), rest[1:]
-        return st.OutputItem(self._loc(tok), str(tok), primes, rest[0] if rest else None)
+    def output_item(self, expr, unit=None):
+        if isinstance(expr, st.Name) and not expr.primes:
+            return st.OutputItem(expr.loc, expr.name, 0, unit)
+        return st.OutputItem(expr.loc, st.text_of(expr), 0, unit, expr)
 
     def output_stmt(self, keyword, *items):
         return st.OutputStatement(self._loc(keyword), list(items), keyword.type == "ENCODE")

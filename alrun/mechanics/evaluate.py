@@ -313,10 +313,20 @@ class Evaluator:
             self.ws.inputs[key] = (value, item.unit)
 
     def stmt_OutputStatement(self, node: st.OutputStatement) -> None:
+        """OUTPUT and ENCODE name their columns; an expression (``ke+pe``, ``zero[1]``)
+        is evaluated here and headed by its text.  Matrices become one column per entry
+        when the model is built."""
         columns = self.ws.encoded if node.extra else self.ws.outputs
         for item in node.items:
-            self.ws.spelling.setdefault(item.name.lower(), item.name)
-            columns.append((item.name.lower(), item.unit, item.loc))
+            key = item.name.lower()
+            self.ws.spelling.setdefault(key, item.name)
+            if item.expr is not None:
+                value = self.expr(item.expr)
+                if kind_of(value) not in ("scalar", "matrix"):
+                    raise AlrunError(f"OUTPUT {item.name}: a {kind_of(value)} cannot be a "
+                                     "column (output its measure numbers)", item.loc)
+                self.ws.expressions[key] = value
+            columns.append((key, item.unit, item.loc))
 
     def stmt_CodeStatement(self, node: st.CodeStatement) -> None:
         """CODE DYNAMICS() / ODE() name the program; CODE ALGEBRAIC(EQN, x, y) and

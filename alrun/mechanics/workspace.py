@@ -89,6 +89,7 @@ class Workspace:
     inputs: dict = field(default_factory=dict)  # lower -> (value, unit)
     outputs: list = field(default_factory=list)  # [(lower name, unit or None)]
     encoded: list = field(default_factory=list)  # ENCODE: extra columns, as outputs
+    expressions: dict = field(default_factory=dict)  # OUTPUT ke+pe: heading -> its value
     code: tuple | None = None  # (kind, filename, options)
     algebraic: tuple | None = None  # CODE ALGEBRAIC/NONLINEAR: (kind, equations, unknowns)
     degrees: bool = True
