@@ -9,6 +9,7 @@ columns as expressions.  Back ends (simulation, table, emitter) take a ``Model``
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -190,6 +191,29 @@ def _output_value(ws: Workspace, key: str, loc):
     if key in ws.symbols:
         return ws.explicit(ws.symbols[key])
     raise AlrunError(f"OUTPUT {key}: not a declared or assigned name", loc)
+
+
+#: A matrix entry's column heading: ``A[1,2]`` (or ``A[2]`` for a column).
+ENTRY = re.compile(r"^(?P<name>.+)\[(?P<i>[0-9]+)(,(?P<j>[0-9]+))?\]$")
+
+
+def matrix_layout(names: list) -> dict:
+    """{matrix name: its entries' column indices, row by row} from table headings
+    (``A[1,1], A[1,2], ...``), so a table's matrices can be rebuilt from its columns."""
+    found: dict = {}
+    for column, heading in enumerate(names):
+        match = ENTRY.match(heading)
+        if match:
+            i, j = int(match["i"]), int(match["j"] or 1)
+            found.setdefault(match["name"], {})[(i, j)] = column
+    layout = {}
+    for name, entries in found.items():
+        rows = max(i for i, _ in entries)
+        cols = max(j for _, j in entries)
+        if len(entries) == rows * cols:
+            layout[name] = [[entries[(i, j)] for j in range(1, cols + 1)]
+                            for i in range(1, rows + 1)]
+    return layout
 
 
 def settings(inputs: dict) -> dict:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import AlrunError
-from ..model import Model, degree_factor, settings
+from ..model import Model, degree_factor, matrix_layout, settings
 from .integrate import StepTooSmall, integrate
 from .numeric import Numeric, compile_model
 
@@ -137,6 +137,19 @@ class Run:
     @property
     def t(self) -> np.ndarray:
         return self.times if self.times is not None else self.column("t")
+
+    def matrix(self, name: str, row: int = 0) -> np.ndarray:
+        """An OUTPUT or ENCODE matrix (``ENCODE A``: columns ``A[1,1]``, ...) as a NumPy
+        array at one row of the table (the first, at TINITIAL, by default)."""
+        layout = {k.lower(): v for k, v in matrix_layout(self.names).items()}
+        if name.lower() not in layout:
+            raise KeyError(f"no matrix named {name!r} among the columns; the matrices are "
+                           f"{', '.join(matrix_layout(self.names)) or 'none'}")
+        return self.rows[row][np.array(layout[name.lower()])]
+
+    def matrices(self, row: int = 0) -> dict:
+        """Every matrix of the table, by name, at one row (see ``matrix``)."""
+        return {name: self.matrix(name, row) for name in matrix_layout(self.names)}
 
     def to_pandas(self):
         """The table as a ``pandas.DataFrame``, one column per output (needs pandas)."""

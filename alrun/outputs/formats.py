@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import UsageError
+from ..model import matrix_layout
 from .table import format_table, read_table
 
 
@@ -40,9 +41,15 @@ def read_csv(path) -> tuple[list, list, np.ndarray]:
 
 
 def json_text(filename: str, names: list, units: list, rows) -> str:
-    """``{"file", "names", "units", "columns"}``, a column a line; not finite is null."""
-    columns = np.asarray(rows, dtype=float).reshape(-1, len(names)).T
-    head = {"file": filename, "names": list(names), "units": list(units)}
+    """``{"file", "names", "units", "matrices", "columns"}``, a column a line; not finite
+    is null.  ``matrices`` holds each OUTPUT or ENCODE matrix (columns ``A[1,1]``, ...)
+    rebuilt at the first row, the script's INPUT values: ``{"A": [[a11, a12], ...]}``."""
+    table = np.asarray(rows, dtype=float).reshape(-1, len(names))
+    columns = table.T
+    first = [x if math.isfinite(x) else None for x in map(float, table[0])] if len(table) else []
+    matrices = {name: [[first[k] for k in row] for row in layout] if first else None
+                for name, layout in matrix_layout(names).items()}
+    head = {"file": filename, "names": list(names), "units": list(units), "matrices": matrices}
     fields = ", ".join(f"{json.dumps(key)}: {json.dumps(value)}" for key, value in head.items())
     lines = [json.dumps([x if math.isfinite(x) else None for x in map(float, column)],
                         allow_nan=False) for column in columns]
