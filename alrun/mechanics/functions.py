@@ -122,9 +122,21 @@ def _substitute(explicit: bool):
         value = ev.expr(node.args[0])
         value = ev.ws.explicit(value) if explicit else value
         mapping = _equations(ev, node)
-        return entrywise(value, lambda e: sp.S(e).subs(mapping, simultaneous=True))
+        return entrywise(value, lambda e: substitute(e, mapping))
 
     return call
+
+
+def substitute(expr, mapping: dict):
+    """``expr`` with each key of ``mapping`` replaced by its value, all at once, where
+    a variable's rates stay themselves: in Autolev ``x'`` is a name of its own, so
+    ``EVALUATE(FD' + DC', FD=0, DC=0)`` is ``FD' + DC'``.  (SymPy would turn both rates
+    into ``Derivative(0, t)``, one term, silently wrong.)"""
+    expr = sp.S(expr)
+    rates = {d: sp.Dummy() for d in expr.atoms(sp.Derivative)
+             if d not in mapping and any(d.has(k) for k in mapping)}
+    done = expr.xreplace(rates).subs(mapping, simultaneous=True)
+    return done.xreplace({dummy: rate for rate, dummy in rates.items()})
 
 
 def _coef(ev, node):
