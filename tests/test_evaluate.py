@@ -130,3 +130,23 @@ def test_prime_on_a_constant_is_refused():
 def test_fr_needs_motion_variables():
     with pytest.raises(AlrunError, match="motion variables"):
         run("NEWTONIAN N\nZ = FR()\n")
+
+
+def test_newtonian_origin_is_a_point_and_positions_chain_through_defined_ones():
+    """``NEWTONIAN N`` declares ``NO``, fixed in N; ``P_NO_CO>`` is the sum along the
+    assigned ``P_NO_DO>`` and ``P_DO_CO>`` (Whipple.al's chain), and ``V_CO_N>`` its rate."""
+    ev = run("NEWTONIAN N\nBODIES C, D\nVARIABLES q1', q2'\nCONSTANTS L, R\n"
+             "SIMPROT(N,C,3,q2)\nP_NO_DO> = q1*N1> - R*N3>\nP_DO_CO> = L*C1>\n"
+             "P> = P_NO_CO>\nV> = DT(P_NO_CO>, N)\nW> = V_CO_N>\nZ> = V_NO_N>\n"
+             "Q> = P_CO_NO>\n")
+    q1, q2 = dynamicsymbols("q1 q2")
+    n, c = ev.ws.frames["n"], ev.ws.frames["c"]
+    got = results_of(ev)
+    L, R = sp.symbols("L R")
+    assert got["P>"] == q1 * n.x - R * n.z + L * c.x
+    expected = q1.diff(t) * n.x + L * q2.diff(t) * c.y
+    assert (got["V>"] - expected).express(n).simplify() == 0
+    assert (got["W>"] - expected).express(n).simplify() == 0
+    assert got["Z>"] == 0
+    assert (got["Q>"] + got["P>"]).express(n).simplify() == 0
+    assert ev.ws.kind("no") == "point" and not ev.ws.notes

@@ -100,6 +100,7 @@ class Evaluator:
         if kind == "newtonian":
             ws.declare_frame(name, item.loc)
             ws.newtonian = name.lower()
+            ws.declare(name + "O", POINT, item.loc)  # its origin, fixed in it (P_NO_P>)
         elif kind == FRAME:
             ws.declare_frame(name, item.loc)
         elif kind == "body":

@@ -97,13 +97,17 @@ def _path(edges: dict, start: str, end: str):
 
 
 def velocity(ws: Workspace, point: str, frame: str, loc=None) -> Vector:
-    """``V_P_N>``: assigned, or ``V_O_N> + d/dt P_O_P>`` from a point O whose velocity is."""
+    """``V_P_N>``: assigned, or ``V_O_N> + d/dt P_O_P>`` from a point O whose velocity is
+    known; the Newtonian frame's origin ``NO`` (declared with it) is fixed in it."""
     stored = ws.velocities.get((point, frame))
     if stored is not None:
         return stored
     n = ws.frame(frame, loc)
-    for (other, f), v in ws.velocities.items():
-        if f == frame and _path(ws.positions, other, point) is not None:
+    known = list(ws.velocities.items())
+    if frame == ws.newtonian:
+        known.append(((frame + "o", frame), Vector(0)))
+    for (other, f), v in known:
+        if f == frame and (other == point or _path(ws.positions, other, point) is not None):
             return ws.kinematic(v + position(ws, other, point).dt(n))
     if frame == ws.newtonian:
         ws.note(f"{ws.vector_name('v', point, frame)} is not defined: {ws.name_of(point)} "
