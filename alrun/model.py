@@ -102,6 +102,8 @@ def build_model(ws: Workspace, name: str, source: str) -> Model:
         mass_matrix, forcing = ([ws.explicit(m) for m in kane_split] if kane_split
                                 else _split(zero, speeds))
     columns = _columns(ws, coordinates + speeds)
+    if mass_matrix is not None:
+        columns = _with_accelerations(columns, speeds, mass_matrix, forcing)
     used = set()
     equations = ws.algebraic[1] if ws.algebraic else []
     for expr in [*kindiffs, *(mass_matrix or []), *(forcing or []), *(c.expr for c in columns),
@@ -161,6 +163,17 @@ def _columns(ws: Workspace, states: list) -> list:
         for name, expr in _entries(ws, key, loc):
             columns.append(Column(name, unit, expr, 1 / degree_factor(unit)))
     return columns
+
+
+def _with_accelerations(columns: list, speeds: list, mass_matrix, forcing) -> list:
+    """Columns that hold the speeds' rates (``OUTPUT zero[1]``, an acceleration) print
+    them as Autolev's program does, after the step that computes them: ``u'`` is the
+    solution of ``MASS * u' = FORCING`` (solved only when some column needs it)."""
+    rates = [u.diff(TIME) for u in speeds]
+    if not any(sp.S(c.expr).has(*rates) for c in columns):
+        return columns
+    solved = dict(zip(rates, sp.Matrix(mass_matrix).LUsolve(sp.Matrix(forcing))))
+    return [Column(c.name, c.unit, sp.S(c.expr).xreplace(solved), c.factor) for c in columns]
 
 
 def _entries(ws: Workspace, key: str, loc) -> list:

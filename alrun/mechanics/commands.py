@@ -230,7 +230,7 @@ def _solve(ev, node):
     rows = list(equations) if kind_of(equations) == "matrix" else [equations]
     unknowns, places = [], []
     for arg in node.args[1:]:
-        value = ev.expr(arg)
+        value = ev.unknown(arg)
         entries = list(value) if kind_of(value) == "matrix" else [value]
         unknowns += entries
         places += [arg] * len(entries)
@@ -240,7 +240,18 @@ def _solve(ev, node):
             raise AlrunError("SOLVE could not solve for this one", arg.loc)
         value = found[unknown]
         ev.ws.solutions[unknown] = value
+        if _is_coordinate_rate(ev.ws, unknown):  # SOLVE(kd, [psi', phi']): psi' = ...
+            ev._set_kindiff(unknown, value)
         ev.echo(ev.ws.printed_name(unknown), value)
+
+
+def _is_coordinate_rate(ws, unknown) -> bool:
+    """``x'`` of a VARIABLES name (not a motion variable): solving for it gives x's
+    kinematical equation, as writing ``x' = ...`` does."""
+    if not (isinstance(unknown, sp.Derivative) and unknown.variables == (TIME,)):
+        return False
+    name = getattr(unknown.expr.func, "__name__", "").lower()
+    return ws.kinds.get(name) == "variable"
 
 
 def _solve_rows(rows, unknowns, loc) -> dict:
@@ -339,11 +350,15 @@ def _matrix(ev, node):
 
 
 def _vector(ev, node):
-    """``VECTOR(B, M)``: ``M1*B1> + M2*B2> + M3*B3>``."""
-    if len(node.args) != 2:
-        ev._args(node, 2)
+    """``VECTOR(B, M)``: ``M1*B1> + M2*B2> + M3*B3>``; ``VECTOR(B, x, y, z)`` the same
+    with the three measure numbers given one by one (gait2de.al)."""
+    if len(node.args) not in (2, 4):
+        ev._args(node, (2, 4))
     frame = ev.ws.frame(ev.frame_arg(node.args[0]))
-    m = ev._need(ev.expr(node.args[1]), "matrix", "VECTOR", node.args[1].loc)
+    if len(node.args) == 4:
+        m = [ev._need(ev.expr(a), "scalar", "VECTOR", a.loc) for a in node.args[1:]]
+    else:
+        m = ev._need(ev.expr(node.args[1]), "matrix", "VECTOR", node.args[1].loc)
     if len(m) != 3:
         raise AlrunError("VECTOR needs 3 measure numbers", node.args[1].loc)
     return m[0] * frame.x + m[1] * frame.y + m[2] * frame.z

@@ -292,10 +292,15 @@ class Evaluator:
         if not 1 <= len(node.values) <= 6:
             raise AlrunError("INERTIA takes a body and 1 to 6 moments and products", node.loc)
         body = ws.bodies[key]
-        point = ws.mass_centre(node.point, node.loc) if node.point else body.masscentre
+        point, frame = body.masscentre, body.frame
+        if node.point and ws.places.get(node.point.lower()) == FRAME and \
+                node.point.lower() not in ws.bodies:
+            frame = ws.frame(node.point)  # INERTIA C(B), ...: C's, measured in B's basis
+        elif node.point:
+            point = ws.mass_centre(node.point, node.loc)  # INERTIA B(P), ...: about P
         values = [self._need(self._auto_constant(v), "scalar", "INERTIA", v.loc)
                   for v in node.values]
-        dyadic = dyn.inertia_dyadic(body.frame, values)
+        dyadic = dyn.inertia_dyadic(frame, values)
         ws.inertias[key] = (point, dyadic)
         self.echo(f"I_{body.name}_{ws.name_of(point)}>>", dyadic)
 
@@ -559,6 +564,15 @@ class Evaluator:
         if value is None or not self.ws.kinds.get(node.name.lower()) in (VARIABLE, MOTION):
             raise AlrunError("expected the name of a variable", node.loc)
         return self.ws.symbols[node.name.lower()]
+
+    def unknown(self, node: st.Node):
+        """What SOLVE solves for and RHS() asks about: ``u'`` as the rate itself, not
+        the value an earlier SOLVE gave it; ``[x', y']`` entry by entry."""
+        if isinstance(node, st.Matrix):
+            return sp.ImmutableMatrix([[self.unknown(e) for e in row] for row in node.rows])
+        if isinstance(node, st.Name) and node.primes and node.name.lower() in self.ws.symbols:
+            return self.ws.symbols[node.name.lower()].diff(TIME, node.primes)
+        return self.expr(node)
 
     def point_arg(self, node: st.Node) -> str:
         if not isinstance(node, st.Name):

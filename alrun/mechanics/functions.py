@@ -302,7 +302,9 @@ def _rows_or_cols(axis):
 
 def _rhs(ev, node):
     """``RHS(x)``: the value SOLVE found for x."""
-    (value,) = ev._args(node, 1)
+    if len(node.args) != 1:
+        ev._args(node, 1)
+    value = ev.unknown(node.args[0])
     if value not in ev.ws.solutions:
         raise AlrunError("RHS needs a quantity SOLVE has solved for", node.args[0].loc)
     return ev.ws.solutions[value]
