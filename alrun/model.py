@@ -103,7 +103,7 @@ def build_model(ws: Workspace, name: str, source: str) -> Model:
                                 else _split(zero, speeds))
     columns = _columns(ws, coordinates + speeds)
     if mass_matrix is not None:
-        columns = _with_accelerations(columns, speeds, mass_matrix, forcing)
+        columns = _with_accelerations(columns, speeds, mass_matrix, forcing, ws.solutions)
     used = set()
     equations = ws.algebraic[1] if ws.algebraic else []
     for expr in [*kindiffs, *(mass_matrix or []), *(forcing or []), *(c.expr for c in columns),
@@ -165,14 +165,19 @@ def _columns(ws: Workspace, states: list) -> list:
     return columns
 
 
-def _with_accelerations(columns: list, speeds: list, mass_matrix, forcing) -> list:
-    """Columns that hold the speeds' rates (``OUTPUT zero[1]``, an acceleration) print
-    them as Autolev's program does, after the step that computes them: ``u'`` is the
-    solution of ``MASS * u' = FORCING`` (solved only when some column needs it)."""
+def _with_accelerations(columns: list, speeds: list, mass_matrix, forcing,
+                        solutions: dict) -> list:
+    """Columns that hold the speeds' rates (``OUTPUT zero[1]``, ``ENCODE qdd``) print
+    them as Autolev's program does, after the step that computes them: ``u'`` is what
+    SOLVE found, else the solution of ``MASS * u' = FORCING`` (solved only when some
+    column needs it)."""
     rates = [u.diff(TIME) for u in speeds]
     if not any(sp.S(c.expr).has(*rates) for c in columns):
         return columns
-    solved = dict(zip(rates, sp.Matrix(mass_matrix).LUsolve(sp.Matrix(forcing))))
+    if all(r in solutions for r in rates):
+        solved = {r: solutions[r] for r in rates}
+    else:
+        solved = dict(zip(rates, sp.Matrix(mass_matrix).LUsolve(sp.Matrix(forcing))))
     return [Column(c.name, c.unit, sp.S(c.expr).xreplace(solved), c.factor) for c in columns]
 
 

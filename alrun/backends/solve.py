@@ -22,14 +22,16 @@ def solve(model: Model, inputs: Inputs) -> Run:
     if model.algebraic is None:
         raise AlrunError("the script has no CODE ALGEBRAIC or CODE NONLINEAR equations")
     kind, equations, unknowns = model.algebraic
-    mapping, t, _, p = positional(model)
+    mapping, t, y, p = positional(model)
     x = [sp.Symbol(f"x{i}") for i in range(len(unknowns))]
     mapping.update(dict(zip(unknowns, x)))
     plain = [sp.S(e).xreplace(mapping) for e in equations]
     method = _linear if kind == "algebraic" else _nonlinear
-    values = method(plain, x, p, inputs)
+    values = method(plain, x, p, inputs) if unknowns else np.zeros(0)
     columns = [sp.S(c.expr).xreplace(mapping) for c in model.columns]
-    row = sp.lambdify((t, x, p), columns, "numpy")(0.0, values, inputs.parameters)
+    time = inputs.settings["tinitial"]  # states, if any, at their initial values
+    row = sp.lambdify((t, x, y, p), columns, "numpy")(time, values, inputs.state,
+                                                      inputs.parameters)
     factors = np.array([c.factor for c in model.columns])
     return Run([c.name for c in model.columns], [c.unit for c in model.columns],
                np.array([np.array(row, dtype=float) * factors]))

@@ -9,7 +9,9 @@ no script text is ever evaluated as Python.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
+from pathlib import Path
 
 import sympy as sp
 from sympy.physics.vector import Vector, dynamicsymbols
@@ -17,6 +19,7 @@ from sympy.physics.vector import Vector, dynamicsymbols
 from ..errors import AlrunError
 from ..language import diagnostics
 from ..language import statements as st
+from ..language.syntax import parse
 from ..vocabulary import MATH
 from . import dynamics as dyn
 from . import functions
@@ -64,9 +67,11 @@ class Evaluator:
     def __init__(self, workspace: Workspace | None = None):
         self.ws = workspace or Workspace()
         self.results: list[Result] = []
+        self.depth = 0  # macro files being run (contact.a inside gait2de.al)
         self.line = 0
 
     def run(self, script: st.Script) -> Workspace:
+        self.folder = Path(script.path).parent
         try:
             for statement in script.statements:
                 self.line = statement.loc.line
@@ -263,12 +268,40 @@ class Evaluator:
         if name in COMMANDS:
             COMMANDS[name](self, expr)
             return
+        if name is not None and name not in FUNCTIONS and name not in MATH and \
+                self._macro(expr):
+            return
         target = expr.args[0] if name in IN_PLACE and expr.args else None
         if isinstance(target, (st.Name, st.VectorName, st.DyadicName)) and \
                 not getattr(target, "primes", 0) and self._holds_value(target):
             self.stmt_Assignment(st.Assignment(node.loc, target, "=", expr))
             return
         self.echo("", self.expr(expr))
+
+    def _macro(self, call: st.Call) -> bool:
+        """``contact(RHeel)`` with a file ``contact.a`` beside the script: Autolev runs
+        that file's statements here, with ``#1#``, ``#2#``, ... replaced by the arguments
+        as written (gait2de.al's contact model).  False when there is no such file."""
+        path = _macro_file(getattr(self, "folder", Path(".")), call.name)
+        if path is None:
+            return False
+        if self.depth >= MACRO_DEPTH:
+            raise AlrunError(f"{call.name}: macro files call each other more than "
+                             f"{MACRO_DEPTH} deep", call.loc)
+        text = _read_macro(path, call.loc)
+        for k, arg in enumerate(call.args, 1):
+            text = text.replace(f"#{k}#", st.text_of(arg))
+        left = re.search(r"#[0-9]+#", text)
+        if left:
+            raise AlrunError(f"{path.name} uses {left.group()} but {call.name}() gives "
+                             f"{len(call.args)} argument(s)", call.loc)
+        self.depth += 1
+        try:
+            for statement in parse(text, str(path)).statements:
+                self._statement(statement)
+        finally:
+            self.depth -= 1
+        return True
 
     def _holds_value(self, target) -> bool:
         """Whether a statement like ``EXPAND(E)`` may store its result back into E."""
@@ -336,9 +369,14 @@ class Evaluator:
 
     def stmt_CodeStatement(self, node: st.CodeStatement) -> None:
         """CODE DYNAMICS() / ODE() name the program; CODE ALGEBRAIC(EQN, x, y) and
-        NONLINEAR(EQN, x, y) also give the equations (= 0) and the unknowns to solve for."""
+        NONLINEAR(EQN, x, y) also give the equations (= 0) and the unknowns to solve for.
+        CODE ALGEBRAIC() with no equations is Autolev's program that evaluates the
+        OUTPUT and ENCODE quantities at the inputs (Whipple.al, gait2de.al): one row."""
         self.ws.code = (node.kind, node.filename, node.options, node.loc)
         if node.kind not in ("algebraic", "nonlinear"):
+            return
+        if not node.args and node.kind == "algebraic":
+            self.ws.algebraic = (node.kind, [], [])
             return
         if len(node.args) < 2:
             raise AlrunError(f"CODE {node.kind.upper()}(EQN, x, ...) needs the equations and "
@@ -578,6 +616,32 @@ class Evaluator:
         if not isinstance(node, st.Name):
             raise AlrunError("expected the name of a point", node.loc)
         return self.ws.mass_centre(node.name, node.loc)
+
+
+#: How deep macro files may call one another (one calling itself would never end).
+MACRO_DEPTH = 16
+
+
+def _macro_file(folder: Path, name: str) -> Path | None:
+    """``<name>.a`` in ``folder``, in any case (the scripts come from Windows)."""
+    wanted = name.lower() + ".a"
+    try:
+        return next((p for p in folder.iterdir() if p.name.lower() == wanted and p.is_file()),
+                    None)
+    except OSError:
+        return None
+
+
+def _read_macro(path: Path, loc) -> str:
+    try:
+        data = path.read_bytes()
+    except OSError as error:
+        raise AlrunError(f"cannot read the macro file {path.name} "
+                         f"({error.strerror or error})", loc) from None
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
 
 
 def _expand(name: str, ranges: list) -> list:

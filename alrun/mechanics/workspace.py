@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
-from sympy.physics.vector import ReferenceFrame, dynamicsymbols
+from sympy.physics.vector import Dyadic, ReferenceFrame, Vector, dynamicsymbols
 
 from ..errors import AlrunError
 from .frames import Frame
@@ -42,6 +42,15 @@ SETTINGS = {
     "tinitial": 0.0, "tfinal": 1.0, "integstp": 0.1, "printint": 1,
     "abserr": 1.0e-08, "relerr": 1.0e-07,
 }
+
+
+def _derivatives(expr) -> set:
+    """The time derivatives in a scalar, matrix, vector or dyadic."""
+    if isinstance(expr, Vector):
+        return set().union(*(m.atoms(sp.Derivative) for m, _ in expr.args))
+    if isinstance(expr, Dyadic):
+        return set().union(*(sp.S(c).atoms(sp.Derivative) for c, _, _ in expr.args))
+    return sp.S(expr).atoms(sp.Derivative) if hasattr(expr, "atoms") else set()
 
 
 @dataclass
@@ -231,19 +240,49 @@ class Workspace:
         ``torque`` in the equations; its program computes it at each step)."""
         if not self.definitions:
             return self.kinematic(expr)
-        mapping = {}
-        for symbol, value in self.definitions.items():
-            if keep_specified and self.kinds.get(str(symbol.func).lower()) == SPECIFIED:
-                continue
-            for order in (2, 1):
-                mapping[symbol.diff(TIME, order)] = self.kinematic(value.diff(TIME, order))
-            mapping[symbol] = value
-        for _ in range(len(mapping) + 1):
-            new = self.kinematic(expr.xreplace(mapping))
+        values, rates = self._explicit_mapping(keep_specified)
+        for _ in range(len(values) + 1):
+            new = self.kinematic(expr.xreplace(self._with_rates(values, rates, expr)))
             if new == expr:
                 break
             expr = new
         return expr
+
+    def _with_rates(self, values: dict, rates: dict, expr) -> dict:
+        """``values`` plus the rates of the assigned variables that ``expr`` holds
+        (``X'`` is ``DT`` of X's expression), each differentiated once and kept in
+        ``rates``."""
+        mapping = dict(values)
+        for rate in _derivatives(expr):
+            if rate.expr in values and set(rate.variables) == {TIME}:
+                if rate not in rates:
+                    found = values[rate.expr].diff(TIME, len(rate.variables))
+                    rates[rate] = self.kinematic(found)
+                mapping[rate] = rates[rate]
+        return mapping
+
+    def _explicit_mapping(self, keep_specified: bool) -> tuple:
+        """Each assigned variable, and its first and second rates, written out through
+        the other assignments; kept until an assignment or kinematical equation changes
+        (a sprint model's sixty ``X = DOT(...)`` made every KE() and MOMENTUM()
+        differentiate all sixty again)."""
+        slot = f"explicit {keep_specified}"
+        key = (*((s, id(v)) for s, v in self.definitions.items()),
+               *map(id, self.kindiffs.values()), *map(id, self.dependent.values()))
+        if self.memo.get(slot, (None,))[0] == key:
+            return self.memo[slot][1:]
+        base = {s: v for s, v in self.definitions.items()
+                if not (keep_specified and self.kinds.get(str(s.func).lower()) == SPECIFIED)}
+        mapping = {}
+        for symbol, value in base.items():
+            for _ in range(len(base) + 1):
+                new = value.xreplace(base)
+                if new == value:
+                    break
+                value = new
+            mapping[symbol] = value
+        self.memo[slot] = (key, mapping, {})
+        return self.memo[slot][1:]
 
     def coordinates(self) -> list:
         """Variables with a kinematical equation ``q' = ...``, in declaration order."""
