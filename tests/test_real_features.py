@@ -186,3 +186,30 @@ def test_units_as_autolev_writes_them(unit):
 def test_settings_real_scripts_start_with_are_accepted(line):
     ev = run(f"{line}\nCONSTANTS G")
     assert ev.ws.settings[line.split()[0].lower()] is not None
+
+
+# ------------------------------------------------------------ macro files
+def test_a_call_runs_the_macro_file_beside_the_script(tmp_path):
+    # contact.a: F#1# = 2*#1#  ->  contact(X) defines FX = 2*X
+    (tmp_path / "Contact.a").write_text("% a macro\nF#1# = 2*#1#\n")
+    script = tmp_path / "m.al"
+    script.write_text("CONSTANTS X\ncontact(X)\nG = FX + 1\n")
+    model = api.load(script)
+    x = sp.Symbol("X")
+    assert [(r.name, r.value) for r in model.results] == [("FX", 2 * x), ("G", 2 * x + 1)]
+
+
+def test_a_macro_needs_its_arguments(tmp_path):
+    (tmp_path / "two.a").write_text("Y = #1# + #2#\n")
+    script = tmp_path / "m.al"
+    script.write_text("CONSTANTS X\ntwo(X)\n")
+    with pytest.raises(AlrunError, match="two.a uses #2# but two\\(\\) gives 1"):
+        api.load(script)
+
+
+def test_code_algebraic_without_equations_evaluates_the_encoded_values():
+    # M = [A, 2*A] with A = 3 gives one row [3, 6]
+    model = api.loads("CONSTANTS A\nM = [A, 2*A]\nINPUT A = 3\nENCODE M\n"
+                      "CODE ALGEBRAIC() m.m")
+    result = api.solve(model)
+    np.testing.assert_array_equal(result.matrix("M"), [[3.0, 6.0]])
