@@ -172,6 +172,8 @@ def build_model(ws: Workspace, name: str, source: str) -> Model:
         mass_matrix, forcing = ([ws.explicit(m) for m in kane_split] if kane_split
                                 else _split(zero, speeds))
     columns = _columns(ws, coordinates + speeds)
+    if mass_matrix is not None:
+        columns = _with_accelerations(columns, speeds, mass_matrix, forcing, ws.solutions)
     used = set()
     equations = ws.algebraic[1] if ws.algebraic else []
     for expr in [*kindiffs, *(mass_matrix or []), *(forcing or []), *(c.expr for c in columns),
@@ -184,7 +186,7 @@ def build_model(ws: Workspace, name: str, source: str) -> Model:
         mass_matrix=mass_matrix, forcing=forcing, zero=zero, parameters=parameters,
         inputs=_inputs(ws), units=dict(ws.units), columns=columns,
         spelling=dict(ws.spelling), code_kind=ws.code[0] if ws.code else None,
-        code_file=ws.code[1] if ws.code else None, notes=list(ws.notes),
+        code_file=ws.code[1] if ws.code else None, notes=list(ws.notes), files=list(ws.files),
         workspace=ws, constraints=constraints, algebraic=ws.algebraic,
     )
 
@@ -241,6 +243,22 @@ def _columns(ws: Workspace, states: list) -> list:
         for name, expr in _entries(ws, key, loc):
             columns.append(Column(name, unit, expr, 1 / degree_factor(unit)))
     return columns
+
+
+def _with_accelerations(columns: list, speeds: list, mass_matrix, forcing,
+                        solutions: dict) -> list:
+    """Columns that hold the speeds' rates (``OUTPUT zero[1]``, ``ENCODE qdd``) print
+    them as Autolev's program does, after the step that computes them: ``u'`` is what
+    SOLVE found, else the solution of ``MASS * u' = FORCING`` (solved only when some
+    column needs it)."""
+    rates = [u.diff(TIME) for u in speeds]
+    if not any(sp.S(c.expr).has(*rates) for c in columns):
+        return columns
+    if all(r in solutions for r in rates):
+        solved = {r: solutions[r] for r in rates}
+    else:
+        solved = dict(zip(rates, sp.Matrix(mass_matrix).LUsolve(sp.Matrix(forcing))))
+    return [Column(c.name, c.unit, sp.S(c.expr).xreplace(solved), c.factor) for c in columns]
 
 
 def _entries(ws: Workspace, key: str, loc) -> list:

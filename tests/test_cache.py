@@ -101,3 +101,19 @@ def test_no_cache_option_stores_nothing(folder, tmp_path):
                                        "--outdir", str(tmp_path), "--no-cache"])
     assert result.exit_code == 0, result.output
     assert not folder.exists() or not list(folder.glob("*.pickle"))
+
+
+def test_a_changed_macro_file_misses(folder, tmp_path):
+    """A macro file the script runs (``shift(a)`` runs ``shift.a``) is part of the key: a
+    cached model must not outlive an edit of it."""
+    script = tmp_path / "uses_macro.al"
+    text = "CONSTANTS a\nshift(a)\nY = 3*X\n"
+    script.write_text(text)
+    (tmp_path / "shift.a").write_text("X = #1# + 1\n")
+    first, _ = cache.load(text, str(script))
+    assert str(first.results[-1].value) == "3*a + 3"
+    assert first.files == [str(tmp_path / "shift.a")]
+    assert cache.load(text, str(script))[0].workspace is None  # unchanged: a hit
+    (tmp_path / "shift.a").write_text("X = #1# + 2\n")
+    second, _ = cache.load(text, str(script))
+    assert str(second.results[-1].value) == "3*a + 6"

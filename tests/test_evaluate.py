@@ -156,4 +156,4 @@ def test_code_algebraic_with_no_equations_names_the_program_only():
     """``CODE ALGEBRAIC() F.m`` (Whipple.al): Autolev's program evaluates the OUTPUT and
     ENCODE quantities at the inputs; there is nothing to solve."""
     ev = run("CONSTANTS a\nX = 2*a\nCODE ALGEBRAIC() prog.m\n")
-    assert ev.ws.code[:2] == ("algebraic", "prog.m") and ev.ws.algebraic is None
+    assert ev.ws.code[:2] == ("algebraic", "prog.m") and ev.ws.algebraic == ("algebraic", [], [])

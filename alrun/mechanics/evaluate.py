@@ -10,14 +10,18 @@ no script text is ever evaluated as Python.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
+from pathlib import Path
 
 import sympy as sp
 from sympy.physics.vector import Vector, dynamicsymbols
 
-from ..errors import AlrunError
+from ..errors import AlrunError, UsageError
 from ..language import diagnostics
 from ..language import statements as st
+from ..language.source import read_script
+from ..language.syntax import parse
 from ..limits import MAX_NAMES
 from ..vocabulary import MATH
 from . import dynamics as dyn
@@ -75,9 +79,11 @@ class Evaluator:
     def __init__(self, workspace: Workspace | None = None):
         self.ws = workspace or Workspace()
         self.results: list[Result] = []
+        self.depth = 0  # macro files being run (contact.a inside gait2de.al)
         self.line = 0
 
     def run(self, script: st.Script) -> Workspace:
+        self.folder = Path(script.path).parent
         try:
             for statement in script.statements:
                 self.line = statement.loc.line
@@ -282,12 +288,41 @@ class Evaluator:
         if name in COMMANDS:
             COMMANDS[name](self, expr)
             return
+        if name is not None and name not in FUNCTIONS and name not in MATH and \
+                self._macro(expr):
+            return
         target = expr.args[0] if name in IN_PLACE and expr.args else None
         if isinstance(target, (st.Name, st.VectorName, st.DyadicName)) and \
                 not getattr(target, "primes", 0) and self._holds_value(target):
             self.stmt_Assignment(st.Assignment(node.loc, target, "=", expr))
             return
         self.echo("", self.expr(expr))
+
+    def _macro(self, call: st.Call) -> bool:
+        """``contact(RHeel)`` with a file ``contact.a`` beside the script: Autolev runs
+        that file's statements here, with ``#1#``, ``#2#``, ... replaced by the arguments
+        as written (gait2de.al's contact model).  False when there is no such file."""
+        path = _macro_file(getattr(self, "folder", Path(".")), call.name)
+        if path is None:
+            return False
+        if self.depth >= MACRO_DEPTH:
+            raise AlrunError(f"{call.name}: macro files call each other more than "
+                             f"{MACRO_DEPTH} deep", call.loc)
+        text = _read_macro(path, call.loc)
+        self.ws.files.append(str(path))  # the model depends on it (the cache's key)
+        for k, arg in enumerate(call.args, 1):
+            text = text.replace(f"#{k}#", st.text_of(arg))
+        left = re.search(r"#[0-9]+#", text)
+        if left:
+            raise AlrunError(f"{path.name} uses {left.group()} but {call.name}() gives "
+                             f"{len(call.args)} argument(s)", call.loc)
+        self.depth += 1
+        try:
+            for statement in parse(text, str(path)).statements:
+                self._statement(statement)
+        finally:
+            self.depth -= 1
+        return True
 
     def _holds_value(self, target) -> bool:
         """Whether a statement like ``EXPAND(E)`` may store its result back into E."""
@@ -311,10 +346,15 @@ class Evaluator:
         if not 1 <= len(node.values) <= 6:
             raise AlrunError("INERTIA takes a body and 1 to 6 moments and products", node.loc)
         body = ws.bodies[key]
-        point = ws.mass_centre(node.point, node.loc) if node.point else body.masscentre
+        point, frame = body.masscentre, body.frame
+        if node.point and ws.places.get(node.point.lower()) == FRAME and \
+                node.point.lower() not in ws.bodies:
+            frame = ws.frame(node.point)  # INERTIA C(B), ...: C's, measured in B's basis
+        elif node.point:
+            point = ws.mass_centre(node.point, node.loc)  # INERTIA B(P), ...: about P
         values = [self._need(self._auto_constant(v), "scalar", "INERTIA", v.loc)
                   for v in node.values]
-        dyadic = dyn.inertia_dyadic(body.frame, values)
+        dyadic = dyn.inertia_dyadic(frame, values)
         ws.inertias[key] = (point, dyadic)
         self.echo(f"I_{body.name}_{ws.name_of(point)}>>", dyadic)
 
@@ -366,11 +406,15 @@ class Evaluator:
 
     def stmt_CodeStatement(self, node: st.CodeStatement) -> None:
         """CODE DYNAMICS() / ODE() name the program; CODE ALGEBRAIC(EQN, x, y) and
-        NONLINEAR(EQN, x, y) also give the equations (= 0) and the unknowns to solve for."""
+        NONLINEAR(EQN, x, y) also give the equations (= 0) and the unknowns to solve for.
+        CODE ALGEBRAIC() with no equations is Autolev's program that evaluates the
+        OUTPUT and ENCODE quantities at the inputs (Whipple.al, gait2de.al): one row."""
         self.ws.code = (node.kind, node.filename, node.options, node.loc)
-        if node.kind not in ("algebraic", "nonlinear") or (node.kind == "algebraic"
-                                                          and not node.args):
-            return  # CODE ALGEBRAIC() alone: evaluate the OUTPUT and ENCODE quantities
+        if node.kind not in ("algebraic", "nonlinear"):
+            return
+        if not node.args and node.kind == "algebraic":
+            self.ws.algebraic = (node.kind, [], [])
+            return
         if len(node.args) < 2:
             raise AlrunError(f"CODE {node.kind.upper()}(EQN, x, ...) needs the equations and "
                              "the unknowns", node.loc)
@@ -629,6 +673,15 @@ class Evaluator:
             raise AlrunError("expected the name of a variable", node.loc)
         return self.ws.symbols[node.name.lower()]
 
+    def unknown(self, node: st.Node):
+        """What SOLVE solves for and RHS() asks about: ``u'`` as the rate itself, not
+        the value an earlier SOLVE gave it; ``[x', y']`` entry by entry."""
+        if isinstance(node, st.Matrix):
+            return sp.ImmutableMatrix([[self.unknown(e) for e in row] for row in node.rows])
+        if isinstance(node, st.Name) and node.primes and node.name.lower() in self.ws.symbols:
+            return self.ws.symbols[node.name.lower()].diff(TIME, node.primes)
+        return self.expr(node)
+
     def point_arg(self, node: st.Node) -> str:
         if not isinstance(node, st.Name):
             raise AlrunError("expected the name of a point", node.loc)
@@ -637,6 +690,29 @@ class Evaluator:
 
 #: SymPy's answers to 1/0, LOG(0), TAN(pi/2): Autolev stopped on them.
 NOT_A_NUMBER = (sp.zoo, sp.nan, sp.oo, -sp.oo)
+
+
+#: How deep macro files may call one another (one calling itself would never end).
+MACRO_DEPTH = 16
+
+
+def _macro_file(folder: Path, name: str) -> Path | None:
+    """``<name>.a`` in ``folder``, in any case (the scripts come from Windows)."""
+    wanted = name.lower() + ".a"
+    try:
+        return next((p for p in folder.iterdir() if p.name.lower() == wanted and p.is_file()),
+                    None)
+    except OSError:
+        return None
+
+
+def _read_macro(path: Path, loc) -> str:
+    """The macro file's text, read as a script is (``language.source``)."""
+    try:
+        return read_script(path)
+    except UsageError as error:
+        raise AlrunError(f"cannot read the macro file {path.name}: it {error.message}",
+                         loc) from None
 
 
 def _expand(name: str, ranges: list, loc=None) -> list:

@@ -132,9 +132,21 @@ def _substitute(explicit: bool):
         value = ev.expr(node.args[0])
         value = ev.ws.explicit(value) if explicit else value
         mapping = _equations(ev, node)
-        return entrywise(value, lambda e: sp.S(e).subs(mapping, simultaneous=True))
+        return entrywise(value, lambda e: substitute(e, mapping))
 
     return call
+
+
+def substitute(expr, mapping: dict):
+    """``expr`` with each key of ``mapping`` replaced by its value, all at once, where
+    a variable's rates stay themselves: in Autolev ``x'`` is a name of its own, so
+    ``EVALUATE(FD' + DC', FD=0, DC=0)`` is ``FD' + DC'``.  (SymPy would turn both rates
+    into ``Derivative(0, t)``, one term, silently wrong.)"""
+    expr = sp.S(expr)
+    rates = {d: sp.Dummy() for d in expr.atoms(sp.Derivative)
+             if d not in mapping and any(d.has(k) for k in mapping)}
+    done = expr.xreplace(rates).subs(mapping, simultaneous=True)
+    return done.xreplace({dummy: rate for rate, dummy in rates.items()})
 
 
 def _coef(ev, node):
@@ -300,7 +312,9 @@ def _rows_or_cols(axis):
 
 def _rhs(ev, node):
     """``RHS(x)``: the value SOLVE found for x."""
-    (value,) = ev._args(node, 1)
+    if len(node.args) != 1:
+        ev._args(node, 1)
+    value = ev.unknown(node.args[0])
     if value not in ev.ws.solutions:
         raise AlrunError("RHS needs a quantity SOLVE has solved for", node.args[0].loc)
     return ev.ws.solutions[value]
