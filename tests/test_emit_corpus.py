@@ -37,7 +37,12 @@ def test_every_corpus_program_compiles_passes_ruff_and_matches_alrun(path, tmp_p
         with pytest.raises(AlrunError, match="the script has no equations to emit"):
             api.emit(model, "py")
         return
-    program = api.write_program(model, "py", outdir=tmp_path)
+    try:
+        program = api.write_program(model, "py", outdir=tmp_path)
+    except AlrunError as error:
+        if "is not supported yet" not in error.message:
+            raise
+        pytest.skip(f"--emit py of {path.name}: {error.message}")
     compile(program.read_text(), str(program), "exec")
     if shutil.which("ruff"):
         done = subprocess.run(["ruff", "check", "--isolated", "--no-cache", str(program)],

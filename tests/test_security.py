@@ -24,6 +24,7 @@ from test_errors import WITH_K, assert_clean_failure, files, run
 
 from alrun import api, cache, limits
 from alrun.cli import main
+from alrun.language import source
 from alrun.outputs.table import read_table
 
 PROJECT_TEXT = PROJECT2.read_text()
@@ -115,7 +116,7 @@ def test_a_fifo_is_refused_without_waiting_for_a_writer(tmp_path):
 
 
 def test_a_script_over_the_size_cap_is_refused(tmp_path, monkeypatch):
-    monkeypatch.setattr(api, "MAX_SCRIPT_BYTES", 1000)
+    monkeypatch.setattr(source, "MAX_SCRIPT_BYTES", 1000)
     result, out = run(tmp_path, "% padding\n" * 200)
     assert result.exit_code == 2
     assert result.stderr.endswith("case.al: error: is larger than alrun's limit for a script "

@@ -180,9 +180,15 @@ class Equations:
 def lower_equations(model: Model, names: Names, order: str = "canonical") -> Equations:
     """The script's CODE ALGEBRAIC or NONLINEAR equations, lowered for printing."""
     kind, equations, unknowns = model.algebraic
+    read = [Names.script(q) for q in model.states
+            if any(sp.S(e).has(q) for e in [*equations, *(c.expr for c in model.columns)])]
+    if read:
+        raise AlrunError(f"emitting a CODE {kind.upper()} program whose equations or outputs "
+                         f"read the motion variables ({', '.join(read)}) is not supported yet; "
+                         "alrun itself evaluates it")
     x = [names.symbols[u] for u in unknowns]
     residuals = [lean(names.plain(e)) for e in equations]
-    jacobian = sp.Matrix(residuals).jacobian(x)
+    jacobian = sp.Matrix(len(residuals), len(x), lambda i, j: residuals[i].diff(x[j]))  # (0 x 0: CODE ALGEBRAIC() alone)
     if kind == "nonlinear":
         return Equations(kind, x, Block(*_cse(residuals, order)),
                          jacobian=Block(*_cse(list(jacobian), order)))
@@ -294,6 +300,8 @@ def _solve(solve: Solve, singular: str = "the mass matrix is singular") -> Solve
     n = solve.matrix.rows
     if n > CLOSED_FORM:
         return solve
+    if n == 0:  # nothing to solve (CODE ALGEBRAIC() evaluates its outputs only)
+        return Solve(solve.matrix, solve.rhs, solve.unknowns, sp.S.One, [], [])
     det = solve.matrix.det(method="laplace")
     if det == 0:
         raise AlrunError(f"{singular} for every state")
