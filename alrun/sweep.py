@@ -357,28 +357,6 @@ def _serial(worker: _Worker, planned: list, finished) -> list:
     return results
 
 
-def _failure(error: Exception, slots, planned: list) -> str:
-    """The message for a failed trial, or for a worker that died (killed, out of memory)
-    naming the trial it was running."""
-    if isinstance(error, AlrunError):
-        return error.message
-    running = [planned[slots[i + 1]].describe() for i in range(0, len(slots), 2)
-               if slots[i] and slots[i + 1] >= 0]
-    which = f"trial {' and '.join(running)}" if running else "a trial"
-    return (f"{which}: its worker process died (killed by a signal or out of memory); "
-            "the trials still queued were not run")
-
-
-def _stop_workers(slots) -> None:
-    """SIGTERM to every worker of the pool (each frees its slot and dies)."""
-    for i in range(0, len(slots), 2):
-        if slots[i]:
-            try:
-                os.kill(slots[i], signal.SIGTERM)
-            except ProcessLookupError:
-                pass
-
-
 def _serial(worker: _Worker, parts: list, finished) -> list:
     results = []
     for chunk in parts:
