@@ -19,7 +19,6 @@ import textwrap
 from pathlib import Path
 from string import Template
 
-import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 from ... import __version__
@@ -205,15 +204,11 @@ def _function(signature: str, doc: str, body: list) -> str:
 
 def _unpack(model: Model, names: Names, block: Block, solve: Solve | None = None) -> list:
     """``double q1 = y[0];`` and ``double LA = p[0];`` for the names the code reads."""
-    exprs = [e for _, e in block.steps] + list(block.values)
-    if solve is not None:
-        exprs += list(solve.matrix) + [e for _, e in (solve.steps or []) + (solve.values or [])]
-    used = set().union(*(sp.S(e).free_symbols for e in exprs))
+    used = program.read(block, solve)
     lines = []
     for things, source in ((program.state(model), "y"), (model.parameters, "p")):
         lines += [f"double {names.of(s)} = {source}[{i}];" for i, s in enumerate(things)
-                  if names.symbols[s] in used and source == "p" or
-                  (source == "y" and names.symbols[s] in used)]
+                  if names.symbols[s] in used]
     return lines
 
 

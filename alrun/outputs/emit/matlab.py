@@ -237,10 +237,7 @@ def _function(signature: str, doc: str, body: list) -> str:
 
 def _unpack(model: Model, names: Names, block: Block, solve: Solve | None = None) -> list:
     """``q1 = y(1);`` and ``LA = constants(1);`` for the names the code reads."""
-    exprs = [e for _, e in block.steps] + list(block.values)
-    if solve is not None:
-        exprs += list(solve.matrix) + [e for _, e in (solve.steps or []) + (solve.values or [])]
-    used = set().union(*(sp.S(e).free_symbols for e in exprs))
+    used = program.read(block, solve)
     lines = []
     for things, source in ((program.state(model), "y"), (model.parameters, "constants")):
         lines += [f"{names.of(s)} = {source}({i + 1});" for i, s in enumerate(things)

@@ -14,6 +14,8 @@ import itertools
 import tokenize
 from dataclasses import dataclass
 
+import sympy as sp
+
 from ...backends.lower import Names
 from ...backends.simulate import given_inputs, input_key
 from ...errors import AlrunError
@@ -40,6 +42,15 @@ def kind(model: Model) -> str:
 def state(model: Model) -> list:
     """What the program's ``state`` holds: the states, or the unknowns of a solve."""
     return model.states if model.algebraic is None else model.unknowns
+
+
+def read(block, solve=None) -> set:
+    """The symbols a function's ``block`` (and the ``solve`` it ends with) reads: the
+    states and parameters its printer unpacks."""
+    exprs = [e for _, e in block.steps] + list(block.values)
+    if solve is not None:
+        exprs += list(solve.matrix) + [e for _, e in (solve.steps or []) + (solve.values or [])]
+    return set().union(*(sp.S(e).free_symbols for e in exprs))
 
 
 def subject(model: Model) -> str:
