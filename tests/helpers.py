@@ -8,7 +8,7 @@ import sympy as sp
 import sympy.physics.mechanics as me
 from scipy.integrate import solve_ivp
 
-from alrun.language.syntax import parse_expression
+from alrun.language.syntax import parse, parse_expression
 from alrun.mechanics.evaluate import Evaluator
 
 
@@ -61,3 +61,17 @@ def integrate(kane, values, y0, times):
                          t_eval=times, dense_output=False)
     assert solution.success
     return solution.y.T  # one row per time
+
+
+def run(text):
+    """An evaluator that has run the script ``text`` (named ``t.al``)."""
+    evaluator = Evaluator()
+    evaluator.run(parse(text, "t.al"))
+    return evaluator
+
+
+def value(text, name):
+    """The last result echoed under ``name``."""
+    found = [r.value for r in run(text).results if r.name == name]
+    assert found, f"{name} was not echoed"
+    return found[-1]

@@ -4,29 +4,15 @@ worked out by hand (in the comments) and built here directly with SymPy."""
 import numpy as np
 import pytest
 import sympy as sp
+from helpers import run, value
 from sympy.physics.vector import Dyadic, Vector, dynamicsymbols
 
 from alrun import api
 from alrun.errors import AlrunError
-from alrun.language.syntax import parse
-from alrun.mechanics.evaluate import Evaluator
 
 t = dynamicsymbols._t
 X, Y, Z = dynamicsymbols("X Y Z")
 A, B, C = sp.symbols("A B C")
-
-
-def run(text):
-    evaluator = Evaluator()
-    evaluator.run(parse(text, "t.al"))
-    return evaluator
-
-
-def value(text, name):
-    """The last result echoed under ``name``."""
-    found = [r.value for r in run(text).results if r.name == name]
-    assert found, f"{name} was not echoed"
-    return found[-1]
 
 
 def same(a, b):

@@ -4,28 +4,15 @@ worked out by hand in the comments and built here directly with SymPy."""
 import numpy as np
 import pytest
 import sympy as sp
+from helpers import run, value
 from sympy.physics.vector import dynamicsymbols
 
 from alrun import api
 from alrun.errors import AlrunError
 from alrun.language import statements as st
 from alrun.language.syntax import parse
-from alrun.mechanics.evaluate import Evaluator
 
 t = dynamicsymbols._t
-
-
-def run(text):
-    evaluator = Evaluator()
-    evaluator.run(parse(text, "t.al"))
-    return evaluator
-
-
-def value(text, name):
-    """The last result echoed under ``name``."""
-    found = [r.value for r in run(text).results if r.name == name]
-    assert found, f"{name} was not echoed"
-    return found[-1]
 
 
 def zero(expr) -> bool:
